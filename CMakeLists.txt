@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.20)
+project(fmp VERSION 0.1.0 LANGUAGES CXX C
+        DESCRIPTION "Failure-margin footstep planner firmware for an aSLIP hopper")
+
+# Targets:
+#   firmware/    header-only planner library (fmp::firmware), no heap, Eigen fixed-size
+#   host_tools/  simulator, data, training, evaluation, HIL harness, command-line tools
+#   codegen/     exporter that writes the constexpr model headers into firmware/models
+#   tests/       Catch2 tests, registered with ctest
+option(FMP_BUILD_HOST_TOOLS "Build the host tools (simulator, training, CLIs)" ON)
+option(FMP_BUILD_TESTS "Build the tests" ON)
+option(FMP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FMP_WITH_IPOPT "Build the Ipopt reference solver for the evaluation" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FmpWarnings)
+if(FMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(firmware)
+if(FMP_BUILD_HOST_TOOLS)
+  add_subdirectory(host_tools)
+  add_subdirectory(codegen)
+endif()
+if(FMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FMP_BUILD_BENCHMARKS AND FMP_BUILD_HOST_TOOLS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,13 @@
+# Google Benchmark programs (speed targets are measured here, never by timed tests).
+find_package(benchmark REQUIRED)
+function(fmp_add_benchmark name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${B_LIBS})
+  fmp_warnings(${name})
+endfunction()
+file(GLOB bench_cmake ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+list(SORT bench_cmake)
+foreach(f ${bench_cmake})
+  include(${f})
+endforeach()

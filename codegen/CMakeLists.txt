@@ -1,0 +1,2 @@
+# The model exporter lives here (weights -> constexpr headers in firmware/models).
+fmp_add_subdirectories()

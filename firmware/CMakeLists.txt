@@ -1,0 +1,19 @@
+# The firmware: header-only, templated on Scalar and sizes; depends on Eigen only.
+add_library(fmp_firmware INTERFACE)
+add_library(fmp::firmware ALIAS fmp_firmware)
+target_include_directories(fmp_firmware INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/models)
+target_link_libraries(fmp_firmware INTERFACE Eigen3::Eigen)
+target_compile_definitions(fmp_firmware INTERFACE EIGEN_MPL2_ONLY)
+
+# What firmware tests and embedded images link: any dynamic allocation inside Eigen aborts.
+# (Host tools that also use dynamic Eigen, e.g. training, link fmp::firmware instead.)
+add_library(fmp_firmware_strict INTERFACE)
+add_library(fmp::firmware_strict ALIAS fmp_firmware_strict)
+target_link_libraries(fmp_firmware_strict INTERFACE fmp_firmware)
+target_compile_definitions(fmp_firmware_strict INTERFACE EIGEN_NO_MALLOC)
+
+# Platform code (Linux SocketCAN transport, Cortex-M startup) lives in platform/.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/platform/CMakeLists.txt)
+  add_subdirectory(platform)
+endif()
