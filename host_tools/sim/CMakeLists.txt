@@ -1,0 +1,4 @@
+add_library(fmp_sim aslip.cpp)
+add_library(fmp::sim ALIAS fmp_sim)
+target_include_directories(fmp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+fmp_warnings(fmp_sim)
