@@ -1,0 +1,7 @@
+add_library(fmp_data npy.cpp dataset.cpp)
+add_library(fmp::data ALIAS fmp_data)
+target_include_directories(fmp_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(fmp_data PUBLIC fmp::sim fmp::common PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(fmp_data PRIVATE FMP_VERSION="${PROJECT_VERSION}")
+fmp_warnings(fmp_data)
