@@ -1,0 +1,269 @@
+// Fixed-size feed-forward networks: forward pass and input Jacobian, no heap.
+//
+// ## The network
+//   x_s = (x - in_offset) ./ in_scale                       (input standardisation)
+//   h_1 = f(W_0 x_s + b_0)            W_0: Width x In
+//   h_l = f(W_{l-1} h_{l-1} + b_{l-1}) W_l: Width x Width,  l = 2..Depth
+//   y_s = W_Depth h_Depth + b_Depth    W_Depth: Out x Width  (linear output layer)
+//   y   = y_s .* out_scale + out_offset                      (output de-standardisation)
+// f is one of fmp::Activation (fmp/mlp/activation.hpp). J = dy/dx is Out x In in the
+// original, unscaled units. For ReLU the derivative at exactly z = 0 is taken as 0.
+//
+// ## Parameter layout (what the exporter writes)
+// One flat array, layer after layer (l = 0..Depth): the weight matrix W_l stored row-major
+// (rows = fan_out, cols = fan_in, i.e. W[row][col] at index row*fan_in + col), then the bias
+// b_l (fan_out values). Total count: MlpShape<...>::param_count.
+// The network reads the parameters in place through Eigen::Map (from flash on a
+// microcontroller): nothing is copied into RAM, an Mlp object is five pointers.
+//
+// ## Generated model headers (codegen/, firmware/models/fmp/models/*.hpp)
+// Each generated header defines, in namespace fmp::models, a struct such as
+//
+//   struct ReturnMapModel {
+//     static constexpr int inputs = 4, outputs = 3, width = 64, depth = 2;
+//     static constexpr fmp::Activation activation = fmp::Activation::tanh;
+//     static constexpr int param_count = ...;
+//     static constexpr double params[param_count] = {...};          // layout above
+//     static constexpr double in_offset[inputs], in_scale[inputs];
+//     static constexpr double out_offset[outputs], out_scale[outputs];
+//     static constexpr int self_test_count = 16;
+//     static constexpr double self_test_inputs[self_test_count][inputs];
+//     static constexpr double self_test_outputs[self_test_count][outputs]; // host, double
+//     static constexpr double self_test_jacobians[self_test_count][outputs * inputs];
+//     static constexpr const char* name, *input_names[inputs], *output_names[outputs];
+//     static constexpr int provenance_count; static constexpr const char* provenance[][2];
+//   };
+//
+// Use it as
+//   #include "fmp/mlp.hpp"
+//   #include "fmp/models/return_map.hpp"
+//   fmp::Mlp<double, fmp::models::ReturnMapModel> net;   // or float
+//   decltype(net)::Input x;  decltype(net)::Output y;  decltype(net)::Jacobian J;
+//   x << y0, xd0, alpha, dL;
+//   fmp::Status st = net.evaluate(x, y);      // forward only
+//   st = net.evaluate(x, y, J);               // forward + J = dy/dx (outputs x inputs)
+// evaluate() returns Status::solved, bad_input (non-finite x) or numerical_failure
+// (non-finite y); it never allocates, throws or touches global state, and is const
+// (one network object may be shared by threads).
+// Mlp<double, M> maps M::params directly; Mlp<float, M> maps a constexpr float copy
+// (ModelData<float, M>, rounded to nearest at compile time), so both live in flash.
+// The sizes are usable as template arguments: M::inputs, M::outputs, ..., or
+// fmp::Mlp<S, M>::Network (= MlpNetwork<S, In, Out, Width, Depth, Act>). MlpNetwork can
+// also be built directly over any parameter arrays in the layout above (e.g. to evaluate the
+// same weights with another activation, or weights received at run time).
+//
+// Cost (4->64->64->3, double, one core of this machine): forward ~0.7 us, forward + Jacobian
+// ~2.4 us with the default x86-64 (SSE2) flags and ~1.4 us with -march=x86-64-v3
+// (benchmarks/mlp.cmake). The Jacobian is reverse mode, one sweep per output, so its cost
+// grows with the number of outputs (the 1-output margin net is cheaper).
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+
+#include "fmp/mlp/activation.hpp"
+#include "fmp/status.hpp"
+
+namespace fmp {
+
+// Sizes and parameter offsets of a network shape.
+template <int In, int Out, int Width, int Depth>
+struct MlpShape {
+  static_assert(In > 0 && Out > 0 && Width > 0 && Depth > 0, "MLP sizes must be positive");
+  static constexpr int inputs = In;
+  static constexpr int outputs = Out;
+  static constexpr int width = Width;
+  static constexpr int depth = Depth;
+  static constexpr int layers = Depth + 1;  // weight matrices
+  static constexpr int fan_in(int l) noexcept { return l == 0 ? In : Width; }
+  static constexpr int fan_out(int l) noexcept { return l == Depth ? Out : Width; }
+  // Offset of W_l in the flat parameter array; b_l follows at weight_offset(l) + fan_out*fan_in.
+  static constexpr int weight_offset(int l) noexcept {
+    int off = 0;
+    for (int k = 0; k < l; ++k) off += fan_out(k) * (fan_in(k) + 1);
+    return off;
+  }
+  static constexpr int bias_offset(int l) noexcept {
+    return weight_offset(l) + fan_out(l) * fan_in(l);
+  }
+  static constexpr int param_count = weight_offset(Depth + 1);
+};
+
+// A network of fixed shape evaluating parameters it does not own (see the layout above).
+template <typename Scalar, int In, int Out, int Width, int Depth, Activation Act>
+class MlpNetwork {
+ public:
+  using Shape = MlpShape<In, Out, Width, Depth>;
+  using Input = Eigen::Matrix<Scalar, In, 1>;
+  using Output = Eigen::Matrix<Scalar, Out, 1>;
+  using Jacobian = Eigen::Matrix<Scalar, Out, In>;
+  static constexpr int inputs = In;
+  static constexpr int outputs = Out;
+  static constexpr int width = Width;
+  static constexpr int depth = Depth;
+  static constexpr Activation activation = Act;
+  static constexpr int param_count = Shape::param_count;
+
+  // All pointers must stay valid for the lifetime of the network (constexpr arrays do).
+  constexpr MlpNetwork(const Scalar* params, const Scalar* in_offset, const Scalar* in_scale,
+                       const Scalar* out_offset, const Scalar* out_scale) noexcept
+      : params_(params), in_offset_(in_offset), in_scale_(in_scale), out_offset_(out_offset),
+        out_scale_(out_scale) {}
+
+  // Forward pass. Returns bad_input for a non-finite x (y is then still computed and may be
+  // non-finite), numerical_failure if y is non-finite, solved otherwise.
+  Status evaluate(const Input& x, Output& y) const noexcept {
+    Hidden h;
+    Hidden z;
+    Hidden unused;
+    z.noalias() = first_weight().lazyProduct(scale_input(x));  // In is small: unrolled
+    z += bias(0);
+    mlp_detail::apply_activation<Act, false>(z.array(), h.array(), unused.array());
+    for (int l = 1; l < Depth; ++l) {
+      z.noalias() = hidden_weight(l).lazyProduct(h);
+      z += bias(l);
+      mlp_detail::apply_activation<Act, false>(z.array(), h.array(), unused.array());
+    }
+    Output ys;
+    ys.noalias() = last_weight().lazyProduct(h);  // Out is small: dot products
+    ys += last_bias();
+    unscale_output(ys, y);
+    return check(x, y);
+  }
+
+  // Forward pass and J = dy/dx (reverse mode, one sweep per output).
+  Status evaluate(const Input& x, Output& y, Jacobian& J) const noexcept {
+    Derivatives d;  // f'(z_l), column l for hidden layer l
+    Hidden h;
+    Hidden z;
+    Hidden dl;
+    z.noalias() = first_weight().lazyProduct(scale_input(x));  // In is small: unrolled
+    z += bias(0);
+    mlp_detail::apply_activation<Act, true>(z.array(), h.array(), dl.array());
+    d.col(0) = dl;
+    for (int l = 1; l < Depth; ++l) {
+      z.noalias() = hidden_weight(l).lazyProduct(h);
+      z += bias(l);
+      mlp_detail::apply_activation<Act, true>(z.array(), h.array(), dl.array());
+      d.col(l) = dl;
+    }
+    Output ys;
+    ys.noalias() = last_weight().lazyProduct(h);  // Out is small: dot products
+    ys += last_bias();
+    unscale_output(ys, y);
+
+    // Reverse sweep, one per output: g = d y_s(k) / d z_l (gemv with the transposed weights,
+    // i.e. contiguous axpys over the rows of the row-major W_l).
+    const auto w_last = last_weight();
+    const auto w_first = first_weight();
+    Hidden g;
+    Hidden t;
+    Input row;
+    for (int k = 0; k < Out; ++k) {
+      g = w_last.row(k).transpose().cwiseProduct(d.col(Depth - 1));
+      for (int l = Depth - 1; l >= 1; --l) {
+        t.noalias() = hidden_weight(l).transpose() * g;
+        g = t.cwiseProduct(d.col(l - 1));
+      }
+      row.noalias() = w_first.transpose() * g;
+      const Scalar os = out_scale_[k];
+      for (int j = 0; j < In; ++j) J(k, j) = os * row(j) / in_scale_[j];
+    }
+    return check(x, y);
+  }
+
+  const Scalar* params() const noexcept { return params_; }
+
+ private:
+  using Hidden = Eigen::Matrix<Scalar, Width, 1>;
+  using Derivatives = Eigen::Matrix<Scalar, Width, Depth>;
+
+  // Row-major storage; Eigen wants single-column matrices declared column-major (same bytes).
+  template <int R, int C>
+  using RowMajorMap = Eigen::Map<const Eigen::Matrix<
+      Scalar, R, C, (C == 1 && R != 1) ? Eigen::ColMajor : Eigen::RowMajor>>;
+  using FirstW = RowMajorMap<Width, In>;
+  using HiddenW = RowMajorMap<Width, Width>;
+  using LastW = RowMajorMap<Out, Width>;
+  using HiddenB = Eigen::Map<const Hidden>;
+  using LastB = Eigen::Map<const Output>;
+
+  FirstW first_weight() const noexcept { return FirstW(params_ + Shape::weight_offset(0)); }
+  HiddenW hidden_weight(int l) const noexcept {
+    return HiddenW(params_ + Shape::weight_offset(l));
+  }
+  LastW last_weight() const noexcept { return LastW(params_ + Shape::weight_offset(Depth)); }
+  HiddenB bias(int l) const noexcept { return HiddenB(params_ + Shape::bias_offset(l)); }
+  LastB last_bias() const noexcept { return LastB(params_ + Shape::bias_offset(Depth)); }
+
+  Input scale_input(const Input& x) const noexcept {
+    Input xs;
+    for (int j = 0; j < In; ++j) xs(j) = (x(j) - in_offset_[j]) / in_scale_[j];
+    return xs;
+  }
+  void unscale_output(const Output& ys, Output& y) const noexcept {
+    for (int k = 0; k < Out; ++k) y(k) = ys(k) * out_scale_[k] + out_offset_[k];
+  }
+  static Status check(const Input& x, const Output& y) noexcept {
+    if (!x.allFinite()) return Status::bad_input;
+    if (!y.allFinite()) return Status::numerical_failure;
+    return Status::solved;
+  }
+
+  const Scalar* params_;
+  const Scalar* in_offset_;
+  const Scalar* in_scale_;
+  const Scalar* out_offset_;
+  const Scalar* out_scale_;
+};
+
+namespace mlp_detail {
+template <typename To, std::size_t N, typename From>
+constexpr std::array<To, N> cast_array(const From (&from)[N]) {
+  std::array<To, N> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = static_cast<To>(from[i]);
+  return out;
+}
+}  // namespace mlp_detail
+
+// The parameters of a generated model as Scalar arrays: double maps the model's own arrays,
+// any other Scalar gets constexpr (flash) copies converted at compile time.
+template <typename Scalar, typename Model>
+struct ModelData {
+  static constexpr auto params = mlp_detail::cast_array<Scalar>(Model::params);
+  static constexpr auto in_offset = mlp_detail::cast_array<Scalar>(Model::in_offset);
+  static constexpr auto in_scale = mlp_detail::cast_array<Scalar>(Model::in_scale);
+  static constexpr auto out_offset = mlp_detail::cast_array<Scalar>(Model::out_offset);
+  static constexpr auto out_scale = mlp_detail::cast_array<Scalar>(Model::out_scale);
+  static constexpr const Scalar* p() noexcept { return params.data(); }
+  static constexpr const Scalar* io() noexcept { return in_offset.data(); }
+  static constexpr const Scalar* is() noexcept { return in_scale.data(); }
+  static constexpr const Scalar* oo() noexcept { return out_offset.data(); }
+  static constexpr const Scalar* os() noexcept { return out_scale.data(); }
+};
+template <typename Model>
+struct ModelData<double, Model> {
+  static constexpr const double* p() noexcept { return Model::params; }
+  static constexpr const double* io() noexcept { return Model::in_offset; }
+  static constexpr const double* is() noexcept { return Model::in_scale; }
+  static constexpr const double* oo() noexcept { return Model::out_offset; }
+  static constexpr const double* os() noexcept { return Model::out_scale; }
+};
+
+// The network of a generated model (see the top of this file).
+template <typename Scalar, typename Model>
+class Mlp : public MlpNetwork<Scalar, Model::inputs, Model::outputs, Model::width, Model::depth,
+                              Model::activation> {
+ public:
+  using Network = MlpNetwork<Scalar, Model::inputs, Model::outputs, Model::width, Model::depth,
+                             Model::activation>;
+  using ModelType = Model;
+  static_assert(Network::param_count == Model::param_count,
+                "generated parameter count does not match the architecture");
+  constexpr Mlp() noexcept
+      : Network(ModelData<Scalar, Model>::p(), ModelData<Scalar, Model>::io(),
+                ModelData<Scalar, Model>::is(), ModelData<Scalar, Model>::oo(),
+                ModelData<Scalar, Model>::os()) {}
+};
+
+}  // namespace fmp
