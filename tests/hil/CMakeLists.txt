@@ -24,3 +24,41 @@ add_test(NAME hil_guest_exit_status
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/guest_selftest.sh ${FMP_HIL_RUN})
 set_tests_properties(hil_guest_exit_status PROPERTIES
   LABELS hil TIMEOUT 90 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# ---- closed loop: the firmware planner node (planner_node) against the aSLIP plant
+# (hil_plant), two processes on vcan0 in the guest; candump log decoded with the protocol
+# decoder (candump_decode); summaries judged by hil_check.py; plots in out/NAME.png.
+# Budgets on this 2-core machine: ~60 s for 10,000 lockstep steps + ~5 s guest boot.
+if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
+  set(hil_bin $<TARGET_FILE_DIR:hil_plant>)
+  set(hil_models ${PROJECT_SOURCE_DIR}/firmware/models/fmp/models)
+  set(hil_scn /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_scenario.sh ${FMP_HIL_RUN})
+
+  # 10,000 steps, random goals every 20 steps, no faults, margin planner (N = 4):
+  # 0 deadline misses, every apex answered; falls <= 0.5 % asserted once the models are trained.
+  add_test(NAME hil_closed_loop_margin
+    COMMAND ${hil_scn} 280 ${hil_bin} ${hil_out} margin_10k
+            "--all-answered --max-misses 0 --max-fall-pct 0.5 --models ${hil_models}"
+            --node "--horizon 4 --margin on --budget-us 20000"
+            -- --steps 10000 --seed 1 --goal-every 20 --timeout-ms 1000)
+  # The same scenario (shorter) with the no-margin planner: falls reported beside it.
+  add_test(NAME hil_closed_loop_nomargin
+    COMMAND ${hil_scn} 200 ${hil_bin} ${hil_out} nomargin_3k
+            "--all-answered --max-misses 0"
+            --node "--horizon 4 --margin off --budget-us 20000"
+            -- --steps 3000 --seed 1 --goal-every 20 --timeout-ms 1000)
+  # Faults on the plant's frames (5 % dropped, 2 % corrupted, 2 % duplicated, 2 % delayed by
+  # 5 ms), junk from 3 cangen processes (>= 2000 frames/s measured on the bus = >= 50 % of a
+# 500 kbit/s classical CAN bus, ~4000 frames/s),
+  # sensor noise and pushes. The node answers a missing apex after 30 ms from the predicted
+  # state; misses (the plant holds the previous action) <= 1 % of the steps.
+  add_test(NAME hil_faults
+    COMMAND ${hil_scn} 240 ${hil_bin} ${hil_out} faults_3k
+            "--max-miss-pct 1 --min-junk-fps 2000 --min-rejected 1 --max-fall-pct 2 --models ${hil_models}"
+            --junk 0.25 --junk-procs 3 --node "--horizon 4 --margin on --budget-us 20000 --missing-timeout-ms 30"
+            -- --steps 3000 --seed 2 --goal-every 20 --timeout-ms 200
+               --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-ms 5
+               --noise-y 0.002 --noise-xd 0.005 --push 500:0.3,1500:-0.3,2500:0.25)
+  set_tests_properties(hil_closed_loop_margin hil_closed_loop_nomargin hil_faults PROPERTIES
+    LABELS hil TIMEOUT 320 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,320 @@
+// The footstep planning NLP of spec §7 (paper §IV), solved by the fixed-memory SQP.
+//
+//   variables  x = [a_0, s_1, a_1, s_2, ..., a_{N-1}, s_N]   (a = (alpha, dL), s = (y, xd))
+//   dynamics   P_{y,xd}(s_n, a_n) - s_{n+1} = 0,   n = 0..N-1     (learned return map P)
+//   goal       s_N - s_goal = 0
+//   margin     M(s_n, a_n) - eps >= 0,             n = 0..N-1     (learned failure margin; off-able)
+//   boxes      s_1..s_N in the state box, a_n in the action box
+//   objective  none, or sum_n (s_n - s_{n+1})' H (s_n - s_{n+1}),  H = diag(6.25, 0.25)
+//
+// Usage (no heap; the planner object holds all state, sizeof is a compile-time constant):
+//   fmp::FootstepPlanner<double, 4> planner;             // committed models by default
+//   fmp::PlannerSettings<double> settings;               // margin on, eps, objective
+//   if (planner.setup(settings) != fmp::Status::solved) ...
+//   fmp::Plan<double, 4> plan;
+//   planner.plan({1.0, 0.2}, {1.1, 0.6}, plan);          // cold start (documented heuristic)
+//   planner.replan({...}, {...}, plan);                  // warm start, shifted by one step
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "fmp/clock.hpp"
+#include "fmp/mlp.hpp"
+#include "fmp/models/failure_margin.hpp"
+#include "fmp/models/return_map.hpp"
+#include "fmp/sqp.hpp"
+#include "fmp/status.hpp"
+
+namespace fmp {
+
+// The state-action box of spec §2.
+template <typename Scalar>
+struct HopperBox {
+  static constexpr Scalar y_min = Scalar(0.8), y_max = Scalar(1.2);
+  static constexpr Scalar xd_min = Scalar(-1), xd_max = Scalar(1);
+  static constexpr Scalar alpha_min = Scalar(-0.6), alpha_max = Scalar(0.6);
+  static constexpr Scalar dL_min = Scalar(-0.05), dL_max = Scalar(0.15);
+  static bool contains_state(Scalar y, Scalar xd) noexcept {
+    return y >= y_min && y <= y_max && xd >= xd_min && xd <= xd_max;
+  }
+};
+
+enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
+
+template <typename Scalar>
+struct PlannerSettings {
+  bool margin_constraints = true;
+  // M >= epsilon; the default is the threshold the model report chose (precision >= 99 %).
+  Scalar epsilon = Scalar(0.03);
+  PlannerObjective objective = PlannerObjective::state;
+  SqpSettings<Scalar> sqp = default_sqp();
+
+  static SqpSettings<Scalar> default_sqp() {
+    SqpSettings<Scalar> s;
+    s.max_iter = 100;
+    return s;
+  }
+};
+
+template <typename Scalar>
+Status validate(const PlannerSettings<Scalar>& s) {
+  if (!std::isfinite(s.epsilon) || s.epsilon < Scalar(-1) || s.epsilon > Scalar(1)) return Status::bad_settings;
+  if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
+  return validate(s.sqp);
+}
+
+template <typename Scalar, int N>
+struct Plan {
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  Status status = Status::bad_input;
+  Eigen::Matrix<Scalar, 2, N + 1> states = Eigen::Matrix<Scalar, 2, N + 1>::Zero();  // (y, xd) of s_0..s_N
+  Eigen::Matrix<Scalar, 2, N> actions = Eigen::Matrix<Scalar, 2, N>::Zero();         // (alpha, dL) of a_0..a_{N-1}
+  Eigen::Matrix<Scalar, 1, N + 1> apex_x = Eigen::Matrix<Scalar, 1, N + 1>::Zero();  // x_0 = 0, x_{n+1} = x_n + dx_n
+  Eigen::Matrix<Scalar, 1, N> footsteps = Eigen::Matrix<Scalar, 1, N>::Zero();       // foot x at touchdown n
+  Eigen::Matrix<Scalar, 1, N> margins = Eigen::Matrix<Scalar, 1, N>::Zero();         // M(s_n, a_n)
+  Scalar min_margin = Scalar(0);
+  Scalar max_violation = Scalar(0);
+  Scalar objective = Scalar(0);
+  int iterations = 0;
+  std::uint64_t solve_us = 0;
+};
+
+// The NLP in the SQP's problem concept (fmp/sqp/types.hpp).
+template <typename S, int N, class PModel, class MModel>
+struct FootstepNlp {
+  static_assert(N >= 1, "horizon must be at least one step");
+  static_assert(PModel::inputs == 4 && PModel::outputs == 3, "P maps (y, xd, alpha, dL) to (dx, y', xd')");
+  static_assert(MModel::inputs == 4 && MModel::outputs == 1, "M maps (y, xd, alpha, dL) to a margin");
+  using Scalar = S;
+  static constexpr int NX = 4 * N, NE = 2 * N + 2, NI = N;
+  using Vec = Eigen::Matrix<S, NX, 1>;
+  using Vec2 = Eigen::Matrix<S, 2, 1>;
+  using Box = HopperBox<S>;
+
+  Mlp<S, PModel> P;
+  Mlp<S, MModel> M;
+  Vec2 s0 = Vec2::Zero(), goal = Vec2::Zero();
+  bool margin_on = true;
+  S epsilon = S(0.03);
+  PlannerObjective objective = PlannerObjective::state;
+
+  static constexpr int action_index(int n) { return 4 * n; }     // a_n
+  static constexpr int state_index(int n) { return 4 * n - 2; }  // s_n, n >= 1
+
+  // The SQP works on scaled variables u in [-1, 1]^NX, x = center + radius .* u: every
+  // variable then spans the same range, which keeps the quasi-Newton Hessian and the QPs
+  // well conditioned. (The box of spec §2 is the scaling.)
+  static Vec center() {
+    Vec c;
+    for (int n = 0; n < N; ++n)
+      c.template segment<4>(4 * n) << S(0.5) * (Box::alpha_min + Box::alpha_max), S(0.5) * (Box::dL_min + Box::dL_max),
+          S(0.5) * (Box::y_min + Box::y_max), S(0.5) * (Box::xd_min + Box::xd_max);
+    return c;
+  }
+  static Vec radius() {
+    Vec r;
+    for (int n = 0; n < N; ++n)
+      r.template segment<4>(4 * n) << S(0.5) * (Box::alpha_max - Box::alpha_min), S(0.5) * (Box::dL_max - Box::dL_min),
+          S(0.5) * (Box::y_max - Box::y_min), S(0.5) * (Box::xd_max - Box::xd_min);
+    return r;
+  }
+  static Vec to_scaled(const Vec& x) { return (x - center()).cwiseQuotient(radius()); }
+  static Vec from_scaled(const Vec& u) { return center() + radius().cwiseProduct(u); }
+
+  void bounds(Vec& ul, Vec& uu) const {
+    ul.setConstant(S(-1));
+    uu.setConstant(S(1));
+  }
+  Vec2 state(const Vec& x, int n) const {
+    return n == 0 ? s0 : Vec2(x.template segment<2>(state_index(n)));
+  }
+
+  // Evaluation in scaled variables: the chain rule scales Jacobian and gradient columns.
+  bool evaluate(const Vec& u, NlpEvaluation<S, NX, NE, NI>& e) const {
+    if (!evaluate_unscaled(from_scaled(u), e)) return false;
+    const Vec r = radius();
+    e.grad = e.grad.cwiseProduct(r);
+    e.JE = e.JE * r.asDiagonal();
+    e.JI = e.JI * r.asDiagonal();
+    return true;
+  }
+
+  bool evaluate_unscaled(const Vec& x, NlpEvaluation<S, NX, NE, NI>& e) const {
+    e.JE.setZero();
+    e.JI.setZero();
+    e.grad.setZero();
+    e.f = S(0);
+    typename Mlp<S, PModel>::Input in;
+    typename Mlp<S, PModel>::Output p;
+    typename Mlp<S, PModel>::Jacobian Jp;
+    typename Mlp<S, MModel>::Output m;
+    typename Mlp<S, MModel>::Jacobian Jm;
+    for (int n = 0; n < N; ++n) {
+      const Vec2 sn = state(x, n);
+      in << sn(0), sn(1), x(action_index(n)), x(action_index(n) + 1);
+      if (P.evaluate(in, p, Jp) != Status::solved) return false;
+      // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1}.
+      e.cE.template segment<2>(2 * n) = p.template tail<2>() - x.template segment<2>(state_index(n + 1));
+      if (n > 0) e.JE.template block<2, 2>(2 * n, state_index(n)) = Jp.template block<2, 2>(1, 0);
+      e.JE.template block<2, 2>(2 * n, action_index(n)) = Jp.template block<2, 2>(1, 2);
+      e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
+      if (margin_on) {
+        if (M.evaluate(in, m, Jm) != Status::solved) return false;
+        e.cI(n) = m(0) - epsilon;
+        if (n > 0) e.JI.template block<1, 2>(n, state_index(n)) = Jm.template block<1, 2>(0, 0);
+        e.JI.template block<1, 2>(n, action_index(n)) = Jm.template block<1, 2>(0, 2);
+      } else {
+        e.cI(n) = S(1);  // switched off: a constant, always satisfied row
+      }
+      if (objective == PlannerObjective::state) {
+        const Vec2 d = sn - x.template segment<2>(state_index(n + 1));
+        const Vec2 Hd(S(6.25) * d(0), S(0.25) * d(1));
+        e.f += d.dot(Hd);
+        if (n > 0) e.grad.template segment<2>(state_index(n)) += S(2) * Hd;
+        e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
+      }
+    }
+    e.cE.template tail<2>() = x.template segment<2>(state_index(N)) - goal;
+    e.JE.template block<2, 2>(2 * N, state_index(N)) = Eigen::Matrix<S, 2, 2>::Identity();
+    return e.cE.allFinite() && e.cI.allFinite();
+  }
+};
+
+// The planner: set up once, plan many times. All mutable state lives in this object.
+template <typename Scalar, int N, class PModel = models::ReturnMapModel,
+          class MModel = models::FailureMarginModel>
+class FootstepPlanner {
+ public:
+  using Nlp = FootstepNlp<Scalar, N, PModel, MModel>;
+  using Solver = SqpSolver<Nlp>;
+  using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
+  using PlanType = Plan<Scalar, N>;
+  using Box = HopperBox<Scalar>;
+  static constexpr int horizon = N;
+
+  Status setup(const PlannerSettings<Scalar>& settings) {
+    const Status s = validate(settings);
+    if (s != Status::solved) return s;
+    settings_ = settings;
+    nlp_.margin_on = settings.margin_constraints;
+    nlp_.epsilon = settings.epsilon;
+    nlp_.objective = settings.objective;
+    ready_ = true;
+    has_previous_ = false;
+    return Status::solved;
+  }
+  const PlannerSettings<Scalar>& settings() const { return settings_; }
+
+  // Cold start from the documented heuristic (initial_guess).
+  template <class Clock = NullClock>
+  Status plan(const Vec2& s0, const Vec2& goal, PlanType& out, const Clock& clock = Clock{}) {
+    return run(s0, goal, false, out, clock);
+  }
+  // Receding horizon: warm start from the previous solution shifted by one step (its second
+  // action becomes the first, and the last is repeated); cold start if there is none.
+  template <class Clock = NullClock>
+  Status replan(const Vec2& s0, const Vec2& goal, PlanType& out, const Clock& clock = Clock{}) {
+    return run(s0, goal, has_previous_, out, clock);
+  }
+
+  // The cold-start guess: states on the straight line from s_0 to the goal, and per step the
+  // neutral action of a Raibert-style rule, alpha = 0.38 * mean speed (the running fixed point
+  // of spec §5 has alpha = 0.189 at xd = 0.5) and dL = 0.034 (its energy make-up) plus the
+  // height change asked of the step. It is a guess, not a solution: dynamics are not met.
+  static typename Nlp::Vec initial_guess(const Vec2& s0, const Vec2& goal) {
+    typename Nlp::Vec x;
+    Vec2 prev = s0;
+    for (int n = 0; n < N; ++n) {
+      const Scalar t = Scalar(n + 1) / Scalar(N);
+      const Vec2 next = s0 + t * (goal - s0);
+      const Scalar alpha = clamp(Scalar(0.38) * Scalar(0.5) * (prev(1) + next(1)), Box::alpha_min, Box::alpha_max);
+      const Scalar dL = clamp(Scalar(0.034) + Scalar(0.5) * (next(0) - prev(0)), Box::dL_min, Box::dL_max);
+      x.template segment<4>(4 * n) << alpha, dL, next(0), next(1);
+      prev = next;
+    }
+    return x;
+  }
+
+  std::size_t workspace_bytes() const { return sizeof(workspace_) + sizeof(result_); }
+
+ private:
+  static Scalar clamp(Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); }
+  static typename Nlp::Vec with_goal(typename Nlp::Vec x, const Vec2& goal) {
+    x.template segment<2>(Nlp::state_index(N)) = goal;
+    return x;
+  }
+
+  template <class Clock>
+  Status run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const Clock& clock) {
+    const std::uint64_t t0 = clock.now_us();
+    out = PlanType{};
+    out.states.col(0) = s0;
+    if (!ready_) return out.status = Status::bad_settings;
+    if (!s0.allFinite() || !goal.allFinite() || !Box::contains_state(s0(0), s0(1)) ||
+        !Box::contains_state(goal(0), goal(1))) {
+      out.states.col(0) = s0.allFinite() ? s0 : Vec2::Zero();
+      return out.status = Status::bad_input;
+    }
+    nlp_.s0 = s0;
+    nlp_.goal = goal;
+    typename Solver::Start start;
+    if (warm) {
+      start = Solver::Start::from(result_);
+      // Shift by one step: block n+1 becomes block n; the last block is repeated.
+      for (int n = 0; n + 1 < N; ++n) start.x.template segment<4>(4 * n) = result_.x.template segment<4>(4 * (n + 1));
+      for (int n = 0; n + 1 < N; ++n) {
+        start.lambda_E.template segment<2>(2 * n) = result_.lambda_E.template segment<2>(2 * (n + 1));
+        start.lambda_I(n) = result_.lambda_I(n + 1);
+      }
+      start.x = Nlp::to_scaled(with_goal(Nlp::from_scaled(start.x), goal));
+    } else {
+      start.x = Nlp::to_scaled(initial_guess(s0, goal));
+    }
+    const Status st = Solver::solve(nlp_, settings_.sqp, start, workspace_, result_, clock);
+    has_previous_ = st == Status::solved;
+    fill(result_, out);
+    out.status = st;
+    out.solve_us = clock.now_us() - t0;
+    return st;
+  }
+
+  void fill(const typename Solver::Result& res, PlanType& out) const {
+    struct Unscaled {
+      typename Nlp::Vec x;
+    } r{Nlp::from_scaled(res.x)};
+    out.iterations = res.iterations;
+    out.max_violation = res.max_violation;
+    out.objective = res.f;
+    out.min_margin = std::numeric_limits<Scalar>::infinity();
+    typename Mlp<Scalar, PModel>::Input in;
+    typename Mlp<Scalar, PModel>::Output p;
+    typename Mlp<Scalar, MModel>::Output m;
+    for (int n = 0; n < N; ++n) {
+      const Vec2 sn = nlp_.state(r.x, n);
+      const Scalar alpha = r.x(Nlp::action_index(n)), dL = r.x(Nlp::action_index(n) + 1);
+      out.states.col(n) = sn;
+      out.actions.col(n) << alpha, dL;
+      in << sn(0), sn(1), alpha, dL;
+      nlp_.P.evaluate(in, p);
+      nlp_.M.evaluate(in, m);
+      out.margins(n) = m(0);
+      if (m(0) < out.min_margin) out.min_margin = m(0);
+      const Scalar drop = sn(0) - std::cos(alpha);
+      out.footsteps(n) = out.apex_x(n) + sn(1) * std::sqrt(drop > Scalar(0) ? Scalar(2) * drop : Scalar(0)) +
+                         std::sin(alpha);
+      out.apex_x(n + 1) = out.apex_x(n) + p(0);
+    }
+    out.states.col(N) = nlp_.state(r.x, N);
+  }
+
+  PlannerSettings<Scalar> settings_{};
+  Nlp nlp_{};
+  typename Solver::Workspace workspace_{};
+  typename Solver::Result result_{};
+  bool ready_ = false;
+  bool has_previous_ = false;
+};
+
+}  // namespace fmp

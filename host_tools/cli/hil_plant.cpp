@@ -1,0 +1,79 @@
+// hil_plant: the aSLIP plant on a CAN bus, against the planner node (planner_node).
+//   hil_plant [--iface vcan0] [--steps N] [--clock lockstep|realtime] [--timeout-ms T]
+//             [--leg-length-m L] [--seed S] [--goal-every K] [--goal-box ymin,ymax,xdmin,xdmax]
+//             [--noise-y SD] [--noise-xd SD] [--push STEP:DXD[,STEP:DXD...]]
+//             [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]
+//             [--horizon N] [--csv FILE] [--json FILE] [--no-stop] [--verbose]
+// Prints the summary; exit 0 after a completed run (the test scripts judge the numbers),
+// 2 on a bus or usage error. See host_tools/hil/plant.hpp for the clocks and definitions.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "cli/args.hpp"
+#include "hil/plant.hpp"
+
+int main(int argc, char** argv) {
+  try {
+    fmp::host::Args args(argc, argv, 1,
+                         {"iface", "steps", "clock", "timeout-ms", "leg-length-m", "seed", "goal-every", "goal-box",
+                          "noise-y", "noise-xd", "push", "drop-pct", "corrupt-pct", "duplicate-pct", "delay-pct",
+                          "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last"},
+                         {"no-stop", "verbose", "help"});
+    if (args.has("help")) {
+      std::cout << "see the header of host_tools/cli/hil_plant.cpp\n";
+      return 0;
+    }
+    fmp::hil::PlantConfig c;
+    c.iface = args.str("iface", c.iface);
+    c.steps = args.integer("steps", 1000, 1, 10000000);
+    const std::string clock = args.str("clock", "lockstep");
+    if (clock != "lockstep" && clock != "realtime") throw std::runtime_error("--clock must be lockstep or realtime");
+    c.lockstep = clock == "lockstep";
+    c.lockstep_timeout_ms = args.number("timeout-ms", c.lockstep_timeout_ms);
+    c.leg_length_m = args.number("leg-length-m", c.leg_length_m);
+    if (!(c.leg_length_m > 0)) throw std::runtime_error("--leg-length-m must be positive");
+    c.seed = static_cast<unsigned>(args.integer("seed", 1, 0, 4294967295L));
+    c.goal_every = args.integer("goal-every", c.goal_every, 1, 1000000);
+    if (args.has("goal-box")) {
+      double v[4];
+      if (std::sscanf(args.str("goal-box").c_str(), "%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3]) != 4)
+        throw std::runtime_error("--goal-box needs ymin,ymax,xdmin,xdmax");
+      c.goal_y_min = v[0], c.goal_y_max = v[1], c.goal_xd_min = v[2], c.goal_xd_max = v[3];
+    }
+    c.y0 = args.number("y0", c.y0);
+    c.xd0 = args.number("xd0", c.xd0);
+    c.noise_y = args.number("noise-y", 0);
+    c.noise_xd = args.number("noise-xd", 0);
+    if (args.has("push")) {
+      std::stringstream ss(args.str("push"));
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        long step = 0;
+        double dxd = 0;
+        if (std::sscanf(item.c_str(), "%ld:%lf", &step, &dxd) != 2) throw std::runtime_error("--push needs STEP:DXD");
+        c.pushes.emplace_back(step, dxd);
+      }
+    }
+    c.faults.drop_pct = args.number("drop-pct", 0);
+    c.faults.corrupt_pct = args.number("corrupt-pct", 0);
+    c.faults.duplicate_pct = args.number("duplicate-pct", 0);
+    c.faults.delay_pct = args.number("delay-pct", 0);
+    c.faults.delay_ms = args.number("delay-ms", c.faults.delay_ms);
+    c.horizon = static_cast<int>(args.integer("horizon", 0, 0, 15));
+    c.track_last = static_cast<int>(args.integer("track-last", 3, 1, 1000));
+    c.csv_path = args.str("csv");
+    c.json_path = args.str("json");
+    c.stop_node = !args.has("no-stop");
+    c.verbose = args.has("verbose");
+    fmp::hil::PlantSummary s;
+    const int rc = fmp::hil::run_plant(c, s);
+    if (rc != 0) return rc;
+    fmp::hil::print_summary(s, stdout);
+    std::printf("plant-json: %s\n", fmp::hil::summary_json(c, s).c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "hil_plant: " << e.what() << '\n';
+    return 2;
+  }
+}

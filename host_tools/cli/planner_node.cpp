@@ -1,0 +1,190 @@
+// planner_node: the firmware planner node (fmp/node.hpp) as a Linux process on SocketCAN.
+//   planner_node [--iface vcan0] [--horizon 3|4] [--margin on|off] [--epsilon E]
+//                [--budget-us B] [--deadline-us D] [--missing-timeout-ms M]
+//                [--heartbeat-ms H] [--max-iter K] [--precision double|float]
+//                [--duration-s S] [--no-exit-on-stop] [--no-filter] [--summary FILE]
+// Poll loop with bounded waits (<= 5 ms), every frame handed to the node with its reception
+// time (CLOCK_MONOTONIC at read), the outbox drained after each call. Stops on SIGTERM/SIGINT,
+// after --duration-s (0: no limit), or when the plant sends ApexState Mode = stopped; prints
+// the node's counters. Exit 0 on a clean stop, 1 on send failures, 2 on bus/usage errors.
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+
+#include "cli/args.hpp"
+#include "fmp/node.hpp"
+#include "fmp/platform/socketcan.hpp"
+
+using namespace fmp;
+using fmp::platform::CanIoStatus;
+using fmp::platform::RxMeta;
+using fmp::platform::SocketCan;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct MonoClock {
+  std::uint64_t now_us() const noexcept { return SocketCan::monotonic_us(); }
+};
+
+struct Options {
+  std::string iface = "vcan0", summary;
+  double duration_s = 0;
+  bool exit_on_stop = true;
+  bool filter = true;
+};
+
+void print_counters(const NodeCounters& c, std::FILE* out, std::uint64_t sends, std::uint64_t send_fail,
+                    std::uint64_t bus_errors, std::uint32_t kernel_drops, double secs) {
+  auto rx = [&](const char* name, const RxCounters& r) {
+    std::fprintf(out,
+                 "node: %-14s accepted %u rejected %u (wrong_length %u crc %u range %u | repeated %u "
+                 "wrong_sequence %u stale %u; initial %u ok_some_lost %u)\n",
+                 name, r.accepted, r.rejected(), r.decode[2], r.decode[3], r.decode[4], r.e2e[3], r.e2e[4], r.e2e[5],
+                 r.e2e[2], r.e2e[1]);
+  };
+  std::fprintf(out, "node: ran %.1f s; answered %u: plans %u (cold %u warm %u), fallbacks %u (previous_plan %u "
+                    "max_margin %u hold %u)\n",
+               secs, c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
+               c.fallback_source[2], c.fallback_source[3]);
+  std::fprintf(out, "node: fallback reasons:");
+  for (int i = 1; i < kFallbackReasonCount; ++i)
+    std::fprintf(out, " %s %u", to_string(static_cast<FallbackReason>(i)), c.fallback_reason[i]);
+  std::fprintf(out, "\nnode: planner status:");
+  for (int i = 0; i < 9; ++i)
+    if (c.planner_status[i]) std::fprintf(out, " %s %u", to_string(static_cast<Status>(i)), c.planner_status[i]);
+  std::fprintf(out, "; max solve %llu us\n", (unsigned long long)c.solve_us_max);
+  rx("ApexState", c.apex);
+  rx("GoalCommand", c.goal);
+  rx("PlantHeartbeat", c.plant_heartbeat);
+  std::fprintf(out, "node: foreign %u unexpected %u heartbeats %u outbox overflow %u; sent %llu, send failures %llu, "
+                    "bus errors %llu, kernel drops %u\n",
+               c.foreign, c.unexpected, c.heartbeats, c.outbox_overflow, (unsigned long long)sends,
+               (unsigned long long)send_fail, (unsigned long long)bus_errors, kernel_drops);
+}
+
+template <typename Scalar, int N>
+int run(const NodeConfig<Scalar>& cfg, const Options& o) {
+  static PlannerNode<Scalar, N> node;  // static storage: the node is large and lives for the run
+  if (node.setup(cfg) != Status::solved) {
+    std::fprintf(stderr, "planner_node: invalid settings\n");
+    return 2;
+  }
+  SocketCan bus;
+  fmp::platform::SocketCanOptions opt;
+  opt.rcvbuf_bytes = 1 << 21;
+  opt.sndbuf_bytes = 1 << 20;
+  // Acceptance filter on the identifiers the node consumes, as a CAN controller's hardware
+  // filter would be set: junk on other identifiers never reaches the node (on the protocol's
+  // identifiers it does, and is rejected by decode/E2E). --no-filter: receive everything.
+  static const std::uint32_t ids[] = {can::kApexStateId, can::kGoalCommandId, can::kPlantHeartbeatId,
+                                      can::kPlannedActionId, can::kPlannerStatusId, can::kPlannerHeartbeatId};
+  if (o.filter) {
+    opt.filter_ids = ids;
+    opt.filter_count = 6;
+  }
+  const CanIoStatus os = bus.open(o.iface.c_str(), opt);
+  if (os != CanIoStatus::ok) {
+    std::fprintf(stderr, "planner_node: cannot open %s: %s (%s)\n", o.iface.c_str(), fmp::platform::to_string(os),
+                 std::strerror(bus.last_errno()));
+    return 2;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  const MonoClock clock;
+  const std::uint64_t t0 = clock.now_us();
+  std::uint64_t sends = 0, send_fail = 0, bus_errors = 0;
+  auto drain = [&] {
+    can::Frame out;
+    while (node.outbox().pop(out)) {
+      ++sends;
+      if (bus.send(out, 5) != CanIoStatus::ok) ++send_fail;
+    }
+  };
+  int rc = 0;
+  while (!g_stop) {
+    if (o.duration_s > 0 && static_cast<double>(clock.now_us() - t0) > o.duration_s * 1e6) break;
+    if (o.exit_on_stop && node.counters().stopped > 0) break;
+    can::Frame f;
+    RxMeta meta;
+    const CanIoStatus st = bus.receive(f, meta, 2);
+    if (st == CanIoStatus::ok) {
+      node.on_frame(f, meta.mono_time_us, clock);
+      drain();
+    } else if (st == CanIoStatus::bus_error) {
+      ++bus_errors;
+    } else if (st != CanIoStatus::timeout && st != CanIoStatus::unsupported_frame) {
+      std::fprintf(stderr, "planner_node: receive: %s (%s)\n", fmp::platform::to_string(st),
+                   std::strerror(bus.last_errno()));
+      rc = 2;
+      break;
+    }
+    node.tick(clock);
+    drain();
+  }
+  const double secs = static_cast<double>(clock.now_us() - t0) * 1e-6;
+  print_counters(node.counters(), stdout, sends, send_fail, bus_errors, bus.rx_dropped(), secs);
+  if (!o.summary.empty()) {
+    if (std::FILE* f = std::fopen(o.summary.c_str(), "w")) {
+      const NodeCounters& c = node.counters();
+      std::fprintf(f, "{\"answered\": %u, \"plans\": %u, \"fallbacks\": %u, \"previous_plan\": %u, \"max_margin\": %u, "
+                      "\"hold\": %u, \"rx_errors\": %u, \"foreign\": %u, \"send_failures\": %llu, \"max_solve_us\": %llu}\n",
+                   c.answered, c.plans, c.fallbacks(), c.fallback_source[1], c.fallback_source[2], c.fallback_source[3],
+                   c.rx_errors(), c.foreign, (unsigned long long)send_fail, (unsigned long long)c.solve_us_max);
+      std::fclose(f);
+    }
+  }
+  if (rc == 0 && send_fail > 0) rc = 1;
+  return rc;
+}
+
+template <typename Scalar>
+int run_scalar(const host::Args& args, const Options& o) {
+  NodeConfig<Scalar> cfg;
+  const std::string margin = args.str("margin", "on");
+  if (margin != "on" && margin != "off") throw std::runtime_error("--margin must be on or off");
+  cfg.planner.margin_constraints = margin == "on";
+  cfg.planner.epsilon = Scalar(args.number("epsilon", double(cfg.planner.epsilon)));
+  cfg.planner.sqp.max_iter = static_cast<int>(args.integer("max-iter", cfg.planner.sqp.max_iter, 1, 100000));
+  cfg.solve_budget_us = static_cast<std::uint64_t>(args.integer("budget-us", 20000, 0, 100000000L));
+  cfg.action_deadline_us = static_cast<std::uint64_t>(args.integer("deadline-us", 0, 0, 100000000L));
+  cfg.missing_state_timeout_us = static_cast<std::uint64_t>(args.integer("missing-timeout-ms", 0, 0, 100000)) * 1000u;
+  cfg.heartbeat_period_us = static_cast<std::uint64_t>(args.integer("heartbeat-ms", 100, 0, 100000)) * 1000u;
+  if (validate(cfg) != Status::solved) throw std::runtime_error("invalid settings (is --epsilon within [-1, 1]?)");
+  const int h = static_cast<int>(args.integer("horizon", 4, 3, 4));
+  return h == 3 ? run<Scalar, 3>(cfg, o) : run<Scalar, 4>(cfg, o);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    host::Args args(argc, argv, 1,
+                    {"iface", "horizon", "margin", "epsilon", "budget-us", "deadline-us", "missing-timeout-ms",
+                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary"},
+                    {"no-exit-on-stop", "no-filter", "help"});
+    if (args.has("help")) {
+      std::cout << "see the header of host_tools/cli/planner_node.cpp\n";
+      return 0;
+    }
+    Options o;
+    o.iface = args.str("iface", "vcan0");
+    o.duration_s = args.number("duration-s", 0);
+    o.exit_on_stop = !args.has("no-exit-on-stop");
+    o.filter = !args.has("no-filter");
+    o.summary = args.str("summary");
+    const std::string prec = args.str("precision", "double");
+    if (prec == "double") return run_scalar<double>(args, o);
+    if (prec == "float") return run_scalar<float>(args, o);
+    throw std::runtime_error("--precision must be double or float");
+  } catch (const std::exception& e) {
+    std::cerr << "planner_node: " << e.what() << '\n';
+    return 2;
+  }
+}

@@ -1,0 +1,78 @@
+// The aSLIP plant on the hopper bus: the true simulator (host_tools/sim) stepping apex to
+// apex, publishing ApexState (optionally noisy), applying the PlannedAction answering it at
+// touchdown (or holding the previous action: a deadline miss), with scenarios (random goal
+// sequences, pushes, sensor noise) and faults injected into its own frames (drop, corrupt,
+// duplicate, delay). It logs every step (CSV) and writes a summary (JSON + text).
+//
+// Clocks:
+//  - lockstep: after publishing apex k the plant waits for the answer to k, at most
+//    `lockstep_timeout_ms`; nothing else is paced.
+//  - real time: nondimensional time runs at sqrt(l0/g) s per unit (l0 = leg_length_m,
+//    0.319 s for 1 m). The action for apex k is due at touchdown: the flight time from the
+//    apex to touchdown with the action currently held (the one the plant would fall back on),
+//    sqrt(2 (y - cos alpha_held)); if that leg would not reach the ground, with alpha = 0.4.
+//    The next apex is published when the whole step (flight, stance, flight) has elapsed.
+//
+// "Answered": an apex k is answered when a usable PlannedAction with ApexSeq = k arrives after
+// ApexState k was published and before its deadline (lockstep: the timeout). An apex not
+// answered is a deadline miss: the plant applies the previous action again (held) and counts
+// it. Answers arriving later are counted as late and not used.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fmp::hil {
+
+struct FaultConfig {
+  double drop_pct = 0, corrupt_pct = 0, duplicate_pct = 0, delay_pct = 0;  // of plant frames
+  double delay_ms = 5;  // how long a delayed frame is held back
+};
+
+struct PlantConfig {
+  std::string iface = "vcan0";
+  long steps = 1000;
+  bool lockstep = true;
+  double lockstep_timeout_ms = 500;
+  double leg_length_m = 1.0;  // real time: time unit sqrt(l0/g)
+  unsigned seed = 1;
+  long goal_every = 20;       // a new random goal every K steps
+  double goal_y_min = 0.95, goal_y_max = 1.15, goal_xd_min = -0.8, goal_xd_max = 0.8;
+  double y0 = 1.05, xd0 = 0.0;        // start, and the safe state a fall resets to
+  double noise_y = 0, noise_xd = 0;   // sensor noise (std dev) on the published apex state
+  std::vector<std::pair<long, double>> pushes;  // (step, change of xd after that step)
+  FaultConfig faults{};
+  int track_last = 3;                 // tracking error over the last steps of each goal
+  int horizon = 0;                    // GoalCommand.Horizon (0: node default)
+  std::string csv_path, json_path;
+  bool stop_node = true;              // send Mode = stopped at the end
+  bool verbose = false;
+};
+
+struct PlantSummary {
+  long steps = 0, answered = 0, deadline_misses = 0, late_answers = 0, early_answers = 0;
+  long falls = 0;
+  long falls_by_status[8] = {};
+  long plans = 0, fallbacks = 0;
+  long fallback_source[4] = {};
+  long status_frames = 0;
+  long goals = 0;
+  double track_y = 0, track_xd = 0, track_w = 0;  // mean |dy|, |dxd|, weighted norm
+  double track_reached = 0;                       // share of goal segments within 0.05 (weighted)
+  double lat_median_us = 0, lat_p99_us = 0, lat_max_us = 0;
+  long faults_drop = 0, faults_corrupt = 0, faults_duplicate = 0, faults_delay = 0, frames_sent = 0;
+  long send_failures = 0;
+  long rx_rejected = 0, rx_foreign = 0;  // frames the plant rejected / did not know
+  long kernel_drops = 0;
+  long planner_rx_errors = 0;             // last PlannerHeartbeat.RxErrors seen
+  double wall_s = 0;
+};
+
+// Runs the scenario on the bus. Returns 0 on a completed run, 2 on a bus/setup error.
+int run_plant(const PlantConfig& cfg, PlantSummary& out);
+
+std::string summary_json(const PlantConfig& cfg, const PlantSummary& s);
+void print_summary(const PlantSummary& s, std::FILE* out);
+
+}  // namespace fmp::hil

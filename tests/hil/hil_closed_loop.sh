@@ -1,0 +1,60 @@
+#!/bin/sh
+# Runs inside the guest (or on a host with vcan0): the planner node (planner_node) and the
+# aSLIP plant (hil_plant) as two processes on vcan0, candump capturing the bus, optional cangen
+# junk; afterwards the candump log is decoded with the firmware/DBC decoder (candump_decode).
+#   hil_closed_loop.sh BIN_DIR OUT_DIR NAME [--junk GAP_MS] [--junk-procs K] [--node "ARGS"] -- PLANT_ARGS...
+# --junk: K cangen processes (default 1), each sending a random frame every GAP_MS ms.
+# Writes OUT_DIR/NAME.{csv,json,node.txt,plant.txt,candump.log,decode.txt}. Exit status:
+# 0 if both processes exited 0 and the log decoded; else 1. The numbers are judged by the
+# caller (hil_check.sh) so that a failure says which one.
+set -u
+BIN=$1; OUT=$2; NAME=$3; shift 3
+JUNK=""; JPROCS=1; NODE_ARGS=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    --junk) JUNK=$2; shift 2 ;;
+    --junk-procs) JPROCS=$2; shift 2 ;;
+    --node) NODE_ARGS=$2; shift 2 ;;
+    --) shift; break ;;
+    *) break ;;
+  esac
+done
+IF=${FMP_HIL_IFACE:-vcan0}
+mkdir -p "$OUT"
+P="$OUT/$NAME"
+rm -f "$P".csv "$P".json "$P".node.txt "$P".plant.txt "$P".candump.log "$P".decode.txt
+
+candump -L "$IF" > "$P.candump.log" 2> "$P.candump.err" &
+DUMP=$!
+# shellcheck disable=SC2086
+"$BIN/planner_node" --iface "$IF" $NODE_ARGS --duration-s 3000 > "$P.node.txt" 2>&1 &
+NODE=$!
+JPID=""
+if [ -n "$JUNK" ]; then
+  # Random identifiers, lengths and payloads (cangen defaults), one frame every JUNK ms.
+  j=0
+  while [ $j -lt "$JPROCS" ]; do
+    cangen "$IF" -g "$JUNK" > /dev/null 2>&1 &
+    JPID="$JPID $!"
+    j=$((j + 1))
+  done
+fi
+sleep 0.5
+"$BIN/hil_plant" --iface "$IF" --csv "$P.csv" --json "$P.json" "$@" > "$P.plant.txt" 2>&1
+PRC=$?
+# The plant sent Mode=stopped: the node exits by itself; SIGTERM if it did not within 10 s.
+i=0
+while kill -0 $NODE 2> /dev/null && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+kill -0 $NODE 2> /dev/null && { echo "node still running: SIGTERM"; kill -TERM $NODE; }
+wait $NODE
+NRC=$?
+# shellcheck disable=SC2086
+[ -n "$JPID" ] && { kill $JPID 2> /dev/null; wait $JPID 2> /dev/null; }
+sleep 0.2
+kill $DUMP 2> /dev/null
+wait $DUMP 2> /dev/null
+"$BIN/candump_decode" "$P.candump.log" --json "$P.decode.json" > "$P.decode.txt" 2>&1
+DRC=$?
+cat "$P.node.txt" "$P.plant.txt" "$P.decode.txt"
+echo "hil_closed_loop[$NAME]: plant=$PRC node=$NRC decode=$DRC"
+[ $PRC -eq 0 ] && [ $NRC -eq 0 ] && [ $DRC -eq 0 ]

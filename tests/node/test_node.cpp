@@ -1,0 +1,374 @@
+// The planner node: frames in, the outbox checked frame by frame. Time is a manual clock, so
+// nothing here depends on how fast the machine is (a zero solve budget is a configuration,
+// not a race).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "fmp/node.hpp"
+#include "sim/aslip.hpp"
+
+using namespace fmp;
+using namespace fmp::can;
+
+namespace {
+
+struct ManualClock {
+  std::uint64_t t = 1000000;
+  std::uint64_t now_us() const noexcept { return t; }
+};
+
+template <typename Scalar>
+NodeConfig<Scalar> base_config() {
+  NodeConfig<Scalar> c;
+  c.heartbeat_period_us = 0;  // tests that want heartbeats switch them on
+  c.solve_budget_us = 1000000;
+  return c;
+}
+
+template <typename Scalar, int N = 3>
+struct Rig {
+  using Node = PlannerNode<Scalar, N>;
+  std::unique_ptr<Node> node = std::make_unique<Node>();
+  ManualClock clock;
+  TxChannel<ApexState> tx_apex;
+  TxChannel<GoalCommand> tx_goal;
+  std::vector<Frame> out;
+
+  explicit Rig(const NodeConfig<Scalar>& cfg = base_config<Scalar>()) {
+    REQUIRE(node->setup(cfg) == Status::solved);
+  }
+  void feed(const Frame& f, std::uint64_t age_us = 0) {
+    node->on_frame(f, clock.t - age_us, clock);
+    drain();
+  }
+  void drain() {
+    Frame f;
+    while (node->outbox().pop(f)) out.push_back(f);
+  }
+  void goal(double y, double xd, std::uint16_t id = 1) {
+    GoalCommand g;
+    g.goal_id = id;
+    g.y_goal = y;
+    g.xd_goal = xd;
+    feed(tx_goal.make(g));
+  }
+  Frame apex_frame(std::uint16_t seq, double y, double xd, ApexMode mode = ApexMode::running) {
+    ApexState s;
+    s.apex_seq = seq;
+    s.y = y;
+    s.xd = xd;
+    s.mode = mode;
+    return tx_apex.make(s);
+  }
+  void apex(std::uint16_t seq, double y, double xd, std::uint64_t age_us = 0) {
+    feed(apex_frame(seq, y, xd), age_us);
+  }
+  // The answer (action + status) queued since `from`; REQUIREs exactly one of each.
+  std::pair<PlannedAction, PlannerStatus> answer(std::size_t from = 0) const {
+    PlannedAction a;
+    PlannerStatus s;
+    int na = 0, ns = 0;
+    for (std::size_t i = from; i < out.size(); ++i) {
+      if (out[i].id == kPlannedActionId) { REQUIRE(decode(out[i], a) == DecodeStatus::ok); ++na; }
+      if (out[i].id == kPlannerStatusId) { REQUIRE(decode(out[i], s) == DecodeStatus::ok); ++ns; }
+    }
+    REQUIRE(na == 1);
+    REQUIRE(ns == 1);
+    return {a, s};
+  }
+};
+
+// The true simulator's verdict on a (quantised) state-action pair.
+sim::StepStatus simulate(double y, double xd, double alpha, double dL) {
+  return sim::step(sim::Params{}, y, xd, alpha, dL).status;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("node: a normal apex gets a plan-sourced action, then warm-started replans", "[node]",
+                   double, float) {
+  Rig<TestType> r;
+  r.goal(1.05, 0.3);
+  REQUIRE(r.out.empty());  // a goal is not answered
+  r.apex(7, 1.05, 0.2);
+  auto [a, s] = r.answer();
+  CHECK(a.apex_seq == 7);
+  CHECK_FALSE(a.fallback);
+  CHECK(a.source == ActionSource::plan);
+  CHECK(s.status == Status::solved);
+  CHECK_FALSE(s.fallback);
+  CHECK(s.apex_seq_lo == 7);
+  CHECK(s.min_margin >= double(r.node->config().planner.epsilon) - 2e-3);
+  CHECK(r.out[0].id == kPlannedActionId);  // action first, status right after
+  // Independent check: the true simulator accepts the first action at the sent state.
+  CHECK(simulate(1.05, 0.2, a.alpha, a.delta_l) == sim::StepStatus::valid);
+  CHECK(r.node->counters().cold_starts == 1);
+
+  // Next apex where the plan said it would be: warm start.
+  const auto& plan = r.node->last_plan();
+  const std::size_t mark = r.out.size();
+  r.clock.t += 300000;
+  r.apex(8, double(plan.states(0, 1)), double(plan.states(1, 1)));
+  auto [a2, s2] = r.answer(mark);
+  CHECK(a2.apex_seq == 8);
+  CHECK(a2.source == ActionSource::plan);
+  CHECK(s2.status == Status::solved);
+  CHECK(r.node->counters().warm_starts == 1);
+  CHECK(r.node->counters().plans == 2);
+  CHECK(r.node->counters().fallbacks() == 0);
+
+  // A new goal forces a cold start.
+  r.goal(1.1, 0.0, 2);
+  r.clock.t += 300000;
+  r.apex(9, double(r.node->last_plan().states(0, 1)), double(r.node->last_plan().states(1, 1)));
+  CHECK(r.node->counters().cold_starts == 2);
+}
+
+TEMPLATE_TEST_CASE("node: no goal yet gives a flagged max-margin fallback", "[node]", double, float) {
+  Rig<TestType> r;
+  r.apex(1, 1.05, 0.0);
+  auto [a, s] = r.answer();
+  CHECK(a.fallback);
+  CHECK(a.source == ActionSource::max_margin);
+  CHECK(s.fallback);
+  CHECK(s.status == Status::bad_input);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_goal);
+  CHECK(r.node->counters().fallback_reason[static_cast<int>(FallbackReason::missing_goal)] == 1);
+  // The max-margin action at a comfortable state is one the true simulator accepts.
+  CHECK(simulate(1.05, 0.0, a.alpha, a.delta_l) == sim::StepStatus::valid);
+}
+
+TEMPLATE_TEST_CASE("node: a stale state gives a flagged fallback; the previous plan's next action "
+                   "when it is still valid", "[node]", double, float) {
+  NodeConfig<TestType> cfg = base_config<TestType>();
+  cfg.state_max_age_us = 50000;
+  cfg.fallback_epsilon = cfg.planner.epsilon - TestType(0.02);  // quantisation slack
+  Rig<TestType> r(cfg);
+  r.goal(1.05, 0.3);
+  r.apex(1, 1.05, 0.2);
+  REQUIRE(r.answer().first.source == ActionSource::plan);
+  const auto plan = r.node->last_plan();
+  const double y1 = double(plan.states(0, 1)), xd1 = double(plan.states(1, 1));
+
+  // Seq 2 at the planned state, but 80 ms old when it reaches the node.
+  std::size_t mark = r.out.size();
+  r.clock.t += 300000;
+  r.apex(2, y1, xd1, 80000);
+  auto [a, s] = r.answer(mark);
+  CHECK(a.apex_seq == 2);
+  CHECK(a.fallback);
+  CHECK(s.fallback);
+  CHECK(a.source == ActionSource::previous_plan);
+  CHECK(a.alpha == Approx(double(plan.actions(0, 1))).margin(1e-4));
+  CHECK(a.delta_l == Approx(double(plan.actions(1, 1))).margin(1e-4));
+  CHECK(r.node->last_decision().reason == FallbackReason::stale_state);
+  CHECK(r.node->last_decision().margin >= r.node->fallback_epsilon());
+  CHECK(r.node->counters().apex.e2e[static_cast<int>(E2EStatus::stale)] == 1);
+
+  // Seq 3, stale again, far from where the plan was going (y = 0.86: nothing is valid there):
+  // the previous plan's action is not valid at that state, so the max-margin search answers.
+  mark = r.out.size();
+  r.clock.t += 300000;
+  r.apex(3, 0.86, 0.0, 80000);
+  auto [a3, s3] = r.answer(mark);
+  CHECK(a3.fallback);
+  CHECK(a3.source == ActionSource::max_margin);
+}
+
+TEMPLATE_TEST_CASE("node: an infeasible task (y = 0.82) gives a flagged fallback", "[node]", double, float) {
+  Rig<TestType> r;
+  r.goal(1.05, 0.0);
+  // Spec §5: no valid action exists below y = 0.8944; the true simulator agrees at the grid.
+  for (double al = -0.6; al <= 0.6; al += 0.05)
+    REQUIRE(simulate(0.82, 0.1, al, 0.05) != sim::StepStatus::valid);
+  r.apex(1, 0.82, 0.1);
+  auto [a, s] = r.answer();
+  CHECK(a.fallback);
+  CHECK(s.fallback);
+  CHECK(s.status != Status::solved);
+  CHECK(r.node->last_decision().planner_ran);
+  CHECK(r.node->last_decision().reason == FallbackReason::planner_failed);
+  CHECK(a.source == ActionSource::max_margin);
+  // An out-of-box state is not handed to the planner at all.
+  const std::size_t mark = r.out.size();
+  r.apex(2, 0.7, 0.0);
+  auto [a2, s2] = r.answer(mark);
+  CHECK(a2.fallback);
+  CHECK(s2.status == Status::bad_input);
+  CHECK(r.node->last_decision().reason == FallbackReason::bad_state);
+}
+
+TEMPLATE_TEST_CASE("node: a zero solve budget or a deadline too close gives a flagged fallback", "[node]",
+                   double, float) {
+  {
+    NodeConfig<TestType> cfg = base_config<TestType>();
+    cfg.solve_budget_us = 0;
+    Rig<TestType> r(cfg);
+    r.goal(1.05, 0.3);
+    r.apex(1, 1.05, 0.2);
+    auto [a, s] = r.answer();
+    CHECK(a.fallback);
+    CHECK(s.status == Status::time_limit);
+    CHECK_FALSE(r.node->last_decision().planner_ran);
+    CHECK(r.node->last_decision().reason == FallbackReason::deadline);
+    CHECK(simulate(1.05, 0.2, a.alpha, a.delta_l) == sim::StepStatus::valid);
+  }
+  {
+    NodeConfig<TestType> cfg = base_config<TestType>();
+    cfg.solve_budget_us = 20000;
+    cfg.action_deadline_us = 30000;
+    cfg.fallback_reserve_us = 2000;
+    Rig<TestType> r(cfg);
+    r.goal(1.05, 0.3);
+    r.apex(1, 1.05, 0.2, 15000);  // received 15 ms ago: 15 ms left < 20 + 2 ms
+    auto [a, s] = r.answer();
+    CHECK(a.fallback);
+    CHECK(s.status == Status::time_limit);
+    const std::size_t mark = r.out.size();
+    r.clock.t += 300000;
+    r.apex(2, 1.05, 0.2, 1000);  // 29 ms left: solve
+    auto [a2, s2] = r.answer(mark);
+    CHECK_FALSE(a2.fallback);
+    CHECK(s2.status == Status::solved);
+  }
+}
+
+TEMPLATE_TEST_CASE("node: a missing apex is answered once per step from the predicted state", "[node]",
+                   double, float) {
+  NodeConfig<TestType> cfg = base_config<TestType>();
+  cfg.missing_state_timeout_us = 50000;
+  cfg.max_predicted = 2;
+  Rig<TestType> r(cfg);
+  r.goal(1.05, 0.3);
+  r.apex(10, 1.05, 0.2);
+  REQUIRE(r.answer().first.source == ActionSource::plan);
+  r.clock.t += 40000;
+  r.node->tick(r.clock);
+  r.drain();
+  CHECK(r.out.size() == 2);  // not yet
+  r.clock.t += 20000;
+  r.node->tick(r.clock);
+  r.drain();
+  auto [a, s] = r.answer(2);
+  CHECK(a.apex_seq == 11);
+  CHECK(a.fallback);
+  CHECK(s.fallback);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_state);
+  r.clock.t += 60000;
+  r.node->tick(r.clock);
+  r.drain();
+  r.clock.t += 60000;
+  r.node->tick(r.clock);  // max_predicted = 2: no third
+  r.drain();
+  CHECK(r.out.size() == 6);
+  CHECK(r.node->counters().fallback_reason[static_cast<int>(FallbackReason::missing_state)] == 2);
+}
+
+TEMPLATE_TEST_CASE("node: corrupted, repeated, out-of-sequence and foreign frames are counted and ignored",
+                   "[node]", double, float) {
+  Rig<TestType> r;
+  r.goal(1.05, 0.3);
+  const Frame good = r.apex_frame(1, 1.05, 0.2);
+  // Every single-bit flip of the payload is rejected (CRC), nothing is answered.
+  int flips = 0;
+  for (int bit = 0; bit < 64; ++bit) {
+    Frame bad = good;
+    bad.data[bit / 8] = static_cast<std::uint8_t>(bad.data[bit / 8] ^ (1u << (bit % 8)));
+    r.feed(bad);
+    ++flips;
+  }
+  CHECK(r.out.empty());
+  CHECK(r.node->counters().apex.decode[static_cast<int>(DecodeStatus::crc_mismatch)] == unsigned(flips));
+  Frame shortf = good;
+  shortf.dlc = 7;
+  r.feed(shortf);
+  CHECK(r.node->counters().apex.decode[static_cast<int>(DecodeStatus::wrong_length)] == 1);
+  Frame ext = good;
+  ext.extended = true;
+  r.feed(ext);
+  Frame junk;
+  junk.id = 0x3A5;
+  junk.dlc = 8;
+  r.feed(junk);
+  CHECK(r.node->counters().foreign == 2);
+  CHECK(r.out.empty());
+
+  r.feed(good);
+  CHECK(r.out.size() == 2);
+  r.feed(good);  // the same frame again: repeated, not answered twice
+  CHECK(r.out.size() == 2);
+  CHECK(r.node->counters().apex.e2e[static_cast<int>(E2EStatus::repeated)] == 1);
+  // A frame whose counter jumps back (out of order) is not used.
+  ApexState old;
+  old.apex_seq = 0;
+  old.y = 1.05;
+  Frame back = encode(old, 12);  // counter was 0 for `good`: delta 12 > max_delta_counter
+  r.feed(back);
+  CHECK(r.out.size() == 2);
+  CHECK(r.node->counters().apex.e2e[static_cast<int>(E2EStatus::wrong_sequence)] == 1);
+  CHECK(r.node->counters().apex.rejected() == unsigned(flips) + 1 + 1 + 1);
+  CHECK(r.node->counters().answered == 1);
+  // A stopped plant is not answered.
+  r.feed(r.apex_frame(2, 1.05, 0.2, ApexMode::stopped));
+  CHECK(r.out.size() == 2);
+  CHECK(r.node->counters().stopped == 1);
+}
+
+TEMPLATE_TEST_CASE("node: the max-margin action beats random actions for its state", "[node]", double, float) {
+  Rig<TestType> r;
+  using Vec2 = typename Rig<TestType>::Node::Vec2;
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> ua(-0.6, 0.6), ud(-0.05, 0.15), uy(0.85, 1.2), ux(-1.0, 1.0);
+  for (int k = 0; k < 8; ++k) {
+    const Vec2 s(TestType(uy(rng)), TestType(ux(rng)));
+    TestType best = 0;
+    const Vec2 a = r.node->max_margin_action(s, &best);
+    CHECK(best == Approx(double(r.node->margin(s, a))));
+    CHECK(a(0) >= TestType(-0.6));
+    CHECK(a(0) <= TestType(0.6));
+    CHECK(a(1) >= TestType(-0.05));
+    CHECK(a(1) <= TestType(0.15));
+    for (int j = 0; j < 25; ++j) {
+      const Vec2 b(TestType(ua(rng)), TestType(ud(rng)));
+      CHECK(best >= r.node->margin(s, b));
+    }
+  }
+}
+
+TEST_CASE("node: heartbeats are periodic and report the state", "[node]") {
+  NodeConfig<double> cfg = base_config<double>();
+  cfg.heartbeat_period_us = 100000;
+  Rig<double> r(cfg);
+  for (int i = 0; i < 10; ++i) {
+    r.node->tick(r.clock);
+    r.clock.t += 25000;
+  }
+  r.drain();
+  int hb = 0;
+  for (const Frame& f : r.out) {
+    PlannerHeartbeat h;
+    REQUIRE(decode(f, h) == DecodeStatus::ok);
+    CHECK(h.state == NodeState::booting);
+    ++hb;
+  }
+  CHECK(hb == 3);  // t = 0, 100, 200 ms of 0..225 ms
+}
+
+TEST_CASE("node: bad settings are refused with a status", "[node]") {
+  auto node = std::make_unique<PlannerNode<double, 3>>();
+  NodeConfig<double> cfg;
+  cfg.max_delta_counter = 0;
+  CHECK(node->setup(cfg) == Status::bad_settings);
+  cfg = NodeConfig<double>{};
+  cfg.planner.epsilon = 5;
+  CHECK(node->setup(cfg) == Status::bad_settings);
+  // Not set up: frames are ignored, nothing is sent.
+  ApexState s;
+  node->on_frame(encode(s, 0), 0, std::uint64_t(0));
+  CHECK(node->outbox().empty());
+}

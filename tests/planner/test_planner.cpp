@@ -1,0 +1,163 @@
+// The footstep NLP of spec §7 through the firmware planner: every solved plan is checked
+// against the models and the boxes directly, not through the planner's own bookkeeping.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "fmp/footstep_planner.hpp"
+
+using namespace fmp;
+
+namespace {
+// A clock that advances by a fixed step on every reading (time budgets without real time).
+struct TickClock {
+  mutable std::uint64_t t = 0;
+  std::uint64_t step = 0;
+  std::uint64_t now_us() const { return t += step; }
+};
+
+template <typename Scalar, int N>
+void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, const Eigen::Matrix<Scalar, 2, 1>& s0,
+                const Eigen::Matrix<Scalar, 2, 1>& goal, Scalar tol) {
+  Mlp<Scalar, models::ReturnMapModel> P;
+  Mlp<Scalar, models::FailureMarginModel> M;
+  using Box = HopperBox<Scalar>;
+  REQUIRE(p.states.col(0).isApprox(s0));
+  CHECK((p.states.col(N) - goal).cwiseAbs().maxCoeff() <= tol);
+  for (int n = 0; n < N; ++n) {
+    typename Mlp<Scalar, models::ReturnMapModel>::Input in;
+    in << p.states(0, n), p.states(1, n), p.actions(0, n), p.actions(1, n);
+    typename Mlp<Scalar, models::ReturnMapModel>::Output y;
+    typename Mlp<Scalar, models::FailureMarginModel>::Output m;
+    P.evaluate(in, y);
+    M.evaluate(in, m);
+    CHECK(std::fabs(y(1) - p.states(0, n + 1)) <= tol);
+    CHECK(std::fabs(y(2) - p.states(1, n + 1)) <= tol);
+    CHECK(p.apex_x(n + 1) - p.apex_x(n) == Approx(y(0)).margin(tol));
+    if (s.margin_constraints) CHECK(m(0) >= s.epsilon - tol);
+    CHECK(p.margins(n) == Approx(m(0)).margin(tol));
+    CHECK(p.actions(0, n) >= Box::alpha_min - tol);
+    CHECK(p.actions(0, n) <= Box::alpha_max + tol);
+    CHECK(p.actions(1, n) >= Box::dL_min - tol);
+    CHECK(p.actions(1, n) <= Box::dL_max + tol);
+    CHECK(Box::contains_state(p.states(0, n + 1) + tol, p.states(1, n + 1)));
+  }
+  CHECK(p.min_margin == Approx(p.margins.minCoeff()).margin(tol));
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("a solved plan satisfies dynamics, goal, margins and boxes", "[planner]", double, float) {
+  using S = TestType;
+  using V = Eigen::Matrix<S, 2, 1>;
+  const S tol = std::is_same<S, double>::value ? S(1e-6) : S(2e-3);
+  auto planner = std::make_unique<FootstepPlanner<S, 3>>();
+  // Gentle tasks inside the valid region: holding the running fixed point, speeding up.
+  const V tasks[][2] = {{V(S(1.05), S(0.5)), V(S(1.05), S(0.5))},
+                        {V(S(1.05), S(0.3)), V(S(1.08), S(0.6))},
+                        {V(S(1.1), S(0.0)), V(S(1.05), S(0.3))}};
+  for (bool margin : {true, false}) {
+    for (auto obj : {PlannerObjective::state, PlannerObjective::none}) {
+      PlannerSettings<S> s;
+      s.margin_constraints = margin;
+      s.objective = obj;
+      REQUIRE(planner->setup(s) == Status::solved);
+      for (const auto& t : tasks) {
+        Plan<S, 3> p;
+        CAPTURE(margin, int(obj), t[0](0), t[0](1), t[1](0), t[1](1));
+        REQUIRE(planner->plan(t[0], t[1], p) == Status::solved);
+        check_plan(p, s, t[0], t[1], tol);
+      }
+    }
+  }
+}
+
+TEST_CASE("horizons 1 to 6 all plan", "[planner]") {
+  using V = Eigen::Matrix<double, 2, 1>;
+  const V s0(1.05, 0.5), goal(1.05, 0.5);
+  PlannerSettings<double> s;
+  auto run = [&](auto planner) {
+    REQUIRE(planner->setup(s) == Status::solved);
+    Plan<double, std::decay_t<decltype(*planner)>::horizon> p;
+    REQUIRE(planner->plan(s0, goal, p) == Status::solved);
+    check_plan(p, s, s0, goal, 1e-6);
+  };
+  run(std::make_unique<FootstepPlanner<double, 1>>());
+  run(std::make_unique<FootstepPlanner<double, 2>>());
+  run(std::make_unique<FootstepPlanner<double, 3>>());
+  run(std::make_unique<FootstepPlanner<double, 4>>());
+  run(std::make_unique<FootstepPlanner<double, 5>>());
+  run(std::make_unique<FootstepPlanner<double, 6>>());
+}
+
+TEST_CASE("no valid first step: the margin planner declares the task infeasible", "[planner]") {
+  // Below y = cos(atan(mu)) = 0.894 every action fails (spec §5), and M knows it.
+  auto planner = std::make_unique<FootstepPlanner<double, 3>>();
+  REQUIRE(planner->setup(PlannerSettings<double>{}) == Status::solved);
+  Plan<double, 3> p;
+  const Status st = planner->plan({0.82, 0.0}, {1.05, 0.0}, p);
+  CHECK(st == Status::infeasible);
+  CHECK(p.min_margin < 0.0);
+}
+
+TEST_CASE("warm-started replanning of the same task converges at once", "[planner]") {
+  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
+  REQUIRE(planner->setup(PlannerSettings<double>{}) == Status::solved);
+  Plan<double, 4> cold, warm;
+  REQUIRE(planner->plan({1.05, 0.4}, {1.05, 0.5}, cold) == Status::solved);
+  // After one step, the shifted plan is a near-solution for the next apex.
+  const Eigen::Vector2d next = cold.states.col(1);
+  REQUIRE(planner->replan(next, {1.05, 0.5}, warm) == Status::solved);
+  CHECK(warm.iterations < cold.iterations);
+  REQUIRE(planner->replan(next, {1.05, 0.5}, warm) == Status::solved);
+  CHECK(warm.iterations <= 2);
+}
+
+TEST_CASE("bad input and bad settings give a status and defined outputs", "[planner]") {
+  auto planner = std::make_unique<FootstepPlanner<double, 3>>();
+  Plan<double, 3> p;
+  CHECK(planner->plan({1.05, 0.5}, {1.05, 0.5}, p) == Status::bad_settings);  // not set up
+  PlannerSettings<double> s;
+  s.epsilon = std::numeric_limits<double>::quiet_NaN();
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.epsilon = 0.01;
+  s.sqp.max_iter = 0;
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.sqp.max_iter = 50;
+  REQUIRE(planner->setup(s) == Status::solved);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK(planner->plan({nan, 0.5}, {1.05, 0.5}, p) == Status::bad_input);
+  CHECK(p.states.allFinite());
+  CHECK(p.actions.allFinite());
+  CHECK(planner->plan({1.05, 0.5}, {1.3, 0.5}, p) == Status::bad_input);  // goal out of box
+  CHECK(planner->plan({1.05, 1.5}, {1.05, 0.5}, p) == Status::bad_input);  // s0 out of box
+  CHECK(p.status == Status::bad_input);
+}
+
+TEST_CASE("the time budget bounds a solve", "[planner]") {
+  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
+  PlannerSettings<double> s;
+  s.sqp.time_budget_us = 1000;
+  REQUIRE(planner->setup(s) == Status::solved);
+  Plan<double, 4> p;
+  TickClock clock{0, 400};  // every clock reading costs 400 us
+  CHECK(planner->plan({1.0, -0.5}, {1.15, 0.8}, p, clock) == Status::time_limit);
+  CHECK(p.iterations <= 3);
+}
+
+TEST_CASE("the cold-start guess is a heuristic inside the box, not a solution", "[planner]") {
+  using Planner = FootstepPlanner<double, 3>;
+  const auto x = Planner::initial_guess({1.0, 0.2}, {1.1, 0.8});
+  using Nlp = Planner::Nlp;
+  const auto u = Nlp::to_scaled(x);
+  CHECK(u.cwiseAbs().maxCoeff() <= 1.0);
+  CHECK(Nlp::from_scaled(u).isApprox(x));
+  Nlp nlp;
+  nlp.s0 = {1.0, 0.2};
+  nlp.goal = {1.1, 0.8};
+  NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> e;
+  REQUIRE(nlp.evaluate(u, e));
+  CHECK(e.cE.tail<2>().cwiseAbs().maxCoeff() < 1e-12);      // it ends at the goal
+  CHECK(e.cE.head<6>().cwiseAbs().maxCoeff() > 1e-3);       // but the dynamics are not met
+}
