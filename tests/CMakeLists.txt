@@ -1,4 +1,14 @@
 # Catch2 2.13 (Debian). Each subfolder mirrors a part of the tree and owns its CMakeLists.
+
+# Bare metal (the cortex-m7 preset): Catch2 needs a heap, exceptions and a hosted C library,
+# so only tests/cross is added; its tests are images run under qemu-system-arm.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cross/CMakeLists.txt)
+    add_subdirectory(cross)
+  endif()
+  return()
+endif()
+
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
@@ -16,6 +26,49 @@ function(fmp_add_test name)
   fmp_warnings(${name})
   set(labels unit ${T_LABELS})
   catch_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  set_property(GLOBAL APPEND PROPERTY FMP_TEST_TARGETS ${name})
 endfunction()
 
-fmp_add_subdirectories()
+# Firmware-only builds (the cross presets, FMP_BUILD_HOST_TOOLS=OFF) skip what needs the
+# host tools, in two steps; with host tools ON everything is added and nothing is dropped.
+#  1. tests/<X> is not added when host_tools/<X> exists: it tests a host tool (the tests
+#     mirror the tree: common, sim, data, hil, ...).
+#  2. A test in the remaining folders that links a namespaced target which does not exist in
+#     this build (e.g. fmp::qp_io) is dropped: that link is removed, the test is not built
+#     (EXCLUDE_FROM_ALL) and not registered with ctest.
+if(FMP_BUILD_HOST_TOOLS)
+  fmp_add_subdirectories()
+else()
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+       ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/host_tools/${child})
+      message(STATUS "tests: skipping tests/${child} (tests host_tools/${child}; FMP_BUILD_HOST_TOOLS is OFF)")
+    elseif(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child}
+           AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+  get_property(fmp_tests GLOBAL PROPERTY FMP_TEST_TARGETS)
+  foreach(t IN LISTS fmp_tests)
+    get_target_property(t_libs ${t} LINK_LIBRARIES)
+    set(missing "")
+    set(kept "")
+    foreach(lib IN LISTS t_libs)
+      if(lib MATCHES "^[A-Za-z0-9_]+::[A-Za-z0-9_]+$" AND NOT TARGET ${lib})
+        list(APPEND missing ${lib})
+      else()
+        list(APPEND kept ${lib})
+      endif()
+    endforeach()
+    if(missing)
+      message(STATUS "tests: not building ${t} (needs ${missing}; FMP_BUILD_HOST_TOOLS is OFF)")
+      set_target_properties(${t} PROPERTIES LINK_LIBRARIES "${kept}" EXCLUDE_FROM_ALL ON)
+      get_target_property(t_dir ${t} SOURCE_DIR)
+      get_property(includes DIRECTORY ${t_dir} PROPERTY TEST_INCLUDE_FILES)
+      list(FILTER includes EXCLUDE REGEX "/${t}_include-[^/]*\\.cmake$")
+      set_property(DIRECTORY ${t_dir} PROPERTY TEST_INCLUDE_FILES "${includes}")
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,53 @@
+# Bare-metal tests (cortex-m7 preset), run by ctest:
+#   cortex_m7.selftest          the self-test image under qemu-system-arm (exit status 0),
+#                               all checks but the planner's
+#   cortex_m7.selftest.planner  the planner checks (fixed tasks, N = 3, 4, float, double)
+#   cortex_m7.selftest.icount   the same image under -icount: calibration + measurements
+#   cortex_m7.no_heap.*         the no-heap link check: clean code links, allocations don't
+set(FMP_QEMU_SYSTEM_ARM qemu-system-arm CACHE STRING "qemu-system-arm for the bare-metal tests")
+set(FMP_ICOUNT_SHIFT 3 CACHE STRING "QEMU -icount shift for instruction counts (2^S ns/insn)")
+set(_qemu ${FMP_QEMU_SYSTEM_ARM} -M mps2-an500 -nographic -monitor none -serial none)
+
+if(TARGET fmp_selftest)
+  string(REPLACE ";" "|" _qemu_arg "${_qemu}")
+  set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
+  # Everything but the planner: platform, Status, Eigen, MLP, QP, generated models.
+  add_test(NAME cortex_m7.selftest
+    COMMAND ${CMAKE_COMMAND} "-DQEMU=${_qemu_arg}" -DIMAGE=$<TARGET_FILE:fmp_selftest>
+            -DSEMIHOSTING_ARGS=skip=planner "-DREQUIRE=RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.selftest PROPERTIES TIMEOUT 300 LABELS "cross;qemu")
+  # The planner on its fixed tasks (N = 3, 4; float, double).
+  add_test(NAME cortex_m7.selftest.planner
+    COMMAND ${CMAKE_COMMAND} "-DQEMU=${_qemu_arg}" -DIMAGE=$<TARGET_FILE:fmp_selftest>
+            -DSEMIHOSTING_ARGS=only=planner "-DREQUIRE=RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.planner.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.selftest.planner PROPERTIES TIMEOUT 300
+    LABELS "cross;qemu;planner")
+  # Instruction counts (-icount): calibration, then every measurement; no checks.
+  add_test(NAME cortex_m7.selftest.icount
+    COMMAND ${CMAKE_COMMAND}
+            "-DQEMU=${_qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
+            -DIMAGE=$<TARGET_FILE:fmp_selftest>
+            -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT}
+            "-DREQUIRE=PASS icount.calibration.*RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.icount.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.selftest.icount PROPERTIES TIMEOUT 300
+    LABELS "cross;qemu;icount")
+endif()
+
+# The no-heap check, both ways: a separate small project (tests/cross/no_heap_probe) built
+# with the same toolchain and fmp_cortex_m_image(); see run_no_heap_probe.cmake.
+foreach(probe clean malloc new)
+  add_test(NAME cortex_m7.no_heap.${probe}
+    COMMAND ${CMAKE_COMMAND}
+            -DPROBE=${probe}
+            -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/no_heap_probe
+            -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}/no_heap_probe
+            -DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE}
+            -DPLATFORM_DIR=${FMP_CORTEX_M_DIR}
+            -DFIRMWARE_INCLUDE=${PROJECT_SOURCE_DIR}/firmware/include
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_no_heap_probe.cmake)
+  set_tests_properties(cortex_m7.no_heap.${probe} PROPERTIES TIMEOUT 120 LABELS "cross"
+    RESOURCE_LOCK no_heap_probe)
+endforeach()
