@@ -12,6 +12,7 @@ option(FMP_BUILD_TESTS "Build the tests" ON)
 option(FMP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FMP_WITH_IPOPT "Build the Ipopt reference solver for the evaluation" ON)
+option(FMP_HOST_X86_64_V3 "Host builds use -march=x86-64-v3 (AVX2+FMA) when this CPU has it" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +27,17 @@ include(FmpWarnings)
 if(FMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# AVX2 + FMA roughly halve the networks' forward + Jacobian time. Project-wide on purpose:
+# mixing flags across translation units changes Eigen's alignment and breaks the ODR.
+if(FMP_HOST_X86_64_V3 AND NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
+   AND EXISTS /proc/cpuinfo)
+  file(STRINGS /proc/cpuinfo fmp_cpu_flags REGEX "^flags" LIMIT_COUNT 1)
+  if(fmp_cpu_flags MATCHES " avx2" AND fmp_cpu_flags MATCHES " fma" AND fmp_cpu_flags MATCHES " bmi2")
+    add_compile_options(-march=x86-64-v3)
+    message(STATUS "fmp: host code built for x86-64-v3 (AVX2, FMA)")
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
