@@ -1,0 +1,563 @@
+// Dense convex QP solver in fixed memory: Goldfarb-Idnani dual active set method with
+// proximal-point outer iterations for semidefinite Hessians.
+//
+// Why Goldfarb-Idnani (GI):
+//  - It starts from the unconstrained minimiser (no phase 1) and keeps dual feasibility,
+//    adding the most violated constraint each step; the dual objective increases
+//    monotonically, so there is no cycling in exact arithmetic and infeasibility is
+//    detected naturally (a violated constraint that is a non-negative combination of the
+//    active ones gives a dual ray: Status::infeasible).
+//  - All work is O(n^2) updates of the factors J = L^{-T} Q and R (Givens rotations), so
+//    re-solves from a warm active set cost O(n^2 q) and no O(n^3) refactorisation.
+//  - Fixed storage: at most n constraints are active, so J and R are n x n.
+//  - Two-sided rows l <= Cx <= u and bounds are handled as rows with two sides; at most one
+//    side is ever active. Rows are normalised to unit length, which makes the violation and
+//    linear-dependence tests scale invariant. Equalities are added first and never dropped;
+//    linearly dependent equalities are skipped (and proven inconsistent if violated).
+//
+// Semidefinite H: GI needs G positive definite. When the Cholesky factorisation of H shows
+// a pivot below pd_tol * max|H_ii|, the solver runs proximal-point iterations
+//    x_{k+1} = argmin 1/2 x'Hx + g'x + rho/2 |x - x_k|^2  s.t. constraints,
+// each a GI solve with the same G = H + rho I (factored once) warm started from the previous
+// active set (only g0 = g - rho x_k changes, so x and the multipliers are recomputed from the
+// factors in O(n^2 q)). The stationarity residual of the original QP is rho (x_k - x_{k+1});
+// iterations stop when it is below opt_tol * max(1, |g|, |Hx|). For polyhedral problems the
+// proximal point method terminates finitely; an iteration cap bounds the work regardless.
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+#include "fmp/qp/problem.hpp"
+#include "fmp/qp/result.hpp"
+#include "fmp/qp/settings.hpp"
+#include "fmp/qp/workspace.hpp"
+#include "fmp/status.hpp"
+
+namespace fmp {
+
+template <typename Scalar, int NV, int NE, int NI>
+class QpSolver {
+ public:
+  using Problem = QpProblem<Scalar, NV, NE, NI>;
+  using Settings = QpSettings<Scalar>;
+  using Workspace = QpWorkspace<Scalar, NV, NE, NI>;
+  using Result = QpResult<Scalar, NV, NE, NI>;
+  using ActiveSet = QpActiveSet<NV, NI>;
+  static constexpr int NC = Workspace::NC;
+
+  // ---- object API (settings + workspace held by value) ----
+  Status setup(const Problem& p, const Settings& s) {
+    settings_ = s;
+    return setup(ws_, p, s);
+  }
+  // New problem data (same capacities), same settings. Refactors H.
+  Status update(const Problem& p) { return setup(ws_, p, settings_); }
+  Status solve(Result& res) { return solve(ws_, settings_, res, nullptr); }
+  // Warm start: the given active set (e.g. a previous Result::active) is tried first.
+  Status solve(Result& res, const ActiveSet& warm) { return solve(ws_, settings_, res, &warm); }
+  const Workspace& workspace() const { return ws_; }
+  const Settings& settings() const { return settings_; }
+
+  // ---- free API on an external workspace ----
+  static Status setup(Workspace& w, const Problem& p, const Settings& s) {
+    w.ready = false;
+    if (validate(s) != Status::solved) return Status::bad_settings;
+    if (p.n < 1 || p.ne < 0 || p.ni < 0) return Status::bad_input;
+    if (p.n > NV || p.ne > NE || p.ni > NI) return Status::capacity_exceeded;
+    const int n = p.n, ne = p.ne, ni = p.ni;
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    Scalar hmax = Scalar(0);
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(p.g(i))) return Status::bad_input;
+      for (int j = 0; j < n; ++j) {
+        if (!std::isfinite(p.H(i, j))) return Status::bad_input;
+        hmax = std::max(hmax, std::abs(p.H(i, j)));
+      }
+    }
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < i; ++j)
+        if (std::abs(p.H(i, j) - p.H(j, i)) > Scalar(1000) * eps() * std::max(Scalar(1), hmax))
+          return Status::bad_input;  // not symmetric
+    w.n = n;
+    w.ne = ne;
+    w.ni = ni;
+    w.nc = ne + ni + n;
+    w.trivially_infeasible = false;
+    w.H.setZero();
+    w.g.setZero();
+    for (int i = 0; i < n; ++i) {
+      w.g(i) = p.g(i);
+      for (int j = 0; j < n; ++j) w.H(i, j) = Scalar(0.5) * (p.H(i, j) + p.H(j, i));
+    }
+    w.A.setZero();
+    for (int i = 0; i < ne; ++i) {
+      if (!std::isfinite(p.b_eq(i))) return Status::bad_input;
+      for (int j = 0; j < n; ++j) {
+        if (!std::isfinite(p.A_eq(i, j))) return Status::bad_input;
+        w.A(i, j) = p.A_eq(i, j);
+      }
+      w.lo(i) = p.b_eq(i);
+      w.hi(i) = p.b_eq(i);
+    }
+    for (int i = 0; i < ni; ++i) {
+      const int r = ne + i;
+      if (!bound_ok(p.l(i), p.u(i))) return Status::bad_input;
+      for (int j = 0; j < n; ++j) {
+        if (!std::isfinite(p.C(i, j))) return Status::bad_input;
+        w.A(r, j) = p.C(i, j);
+      }
+      w.lo(r) = p.l(i);
+      w.hi(r) = p.u(i);
+    }
+    for (int j = 0; j < n; ++j) {
+      const int r = ne + ni + j;
+      if (!bound_ok(p.xl(j), p.xu(j))) return Status::bad_input;
+      w.A(r, j) = Scalar(1);
+      w.lo(r) = p.xl(j);
+      w.hi(r) = p.xu(j);
+    }
+    for (int r = 0; r < w.nc; ++r) {
+      if (w.lo(r) > w.hi(r)) w.trivially_infeasible = true;
+      Scalar nrm = Scalar(0);
+      for (int j = 0; j < n; ++j) nrm += w.A(r, j) * w.A(r, j);
+      nrm = std::sqrt(nrm);
+      if (nrm == Scalar(0)) {  // 0 row: l <= 0 <= u or infeasible; never a candidate
+        if (w.lo(r) > Scalar(0) || w.hi(r) < Scalar(0)) w.trivially_infeasible = true;
+        w.lo(r) = -inf;
+        w.hi(r) = inf;
+        w.scale(r) = Scalar(1);
+        continue;
+      }
+      w.scale(r) = nrm;
+      for (int j = 0; j < n; ++j) w.A(r, j) /= nrm;
+      w.lo(r) /= nrm;
+      w.hi(r) /= nrm;
+    }
+    // Positive definite? Otherwise proximal iterations with G = H + rho I.
+    const Scalar dmax = std::max(max_diag(w), std::numeric_limits<Scalar>::min());
+    if (s.prox_rho > Scalar(0)) {
+      w.rho = s.prox_rho;
+    } else {
+      w.rho = Scalar(0);
+      if (!cholesky(w, Scalar(0), s.pd_tol * dmax)) w.rho = std::sqrt(eps()) * std::max(Scalar(1), dmax);
+    }
+    if (w.rho > Scalar(0) && !cholesky(w, w.rho, Scalar(0))) return Status::bad_input;  // not convex
+    // L^{-T}: the starting J.
+    w.Linv_t.setZero();
+    for (int c = 0; c < n; ++c) {
+      for (int i = c; i < n; ++i) {
+        Scalar sum = (i == c) ? Scalar(1) : Scalar(0);
+        for (int k = c; k < i; ++k) sum -= w.L(i, k) * w.Linv_t(c, k);
+        w.Linv_t(c, i) = sum / w.L(i, i);  // (L^{-1})(i, c) stored transposed
+      }
+    }
+    w.ready = true;
+    return Status::solved;
+  }
+
+  static Status solve(Workspace& w, const Settings& s, Result& res, const ActiveSet* warm) {
+    res = Result{};
+    if (validate(s) != Status::solved) return res.status = Status::bad_settings;
+    if (!w.ready) return res.status = Status::bad_input;
+    w.iterations = 0;
+    res.outer_iterations = 0;
+    w.x.setZero();
+    w.q = 0;
+    w.state.fill(0);
+    if (w.trivially_infeasible) return finish(w, res, Status::infeasible);
+    w.xprox.setZero();
+    set_g0(w);
+    Status st = init_working_set(w, warm, s);
+    if (st == Status::solved) st = dual_cleanup(w, s);
+    int outer = 0;
+    while (st == Status::solved) {
+      st = gi_loop(w, s);
+      // Refinement: recompute x and u exactly from the factors of the final active set
+      // (the x += t z updates drift), and continue if that reveals a violation.
+      for (int k = 0; k < 3 && st == Status::solved; ++k) {
+        const int before = w.iterations;
+        st = dual_cleanup(w, s);
+        if (st == Status::solved) st = gi_loop(w, s);
+        if (w.iterations == before) break;
+      }
+      ++outer;
+      if (st != Status::solved || w.rho == Scalar(0)) break;
+      Scalar dx = Scalar(0);
+      for (int i = 0; i < w.n; ++i) dx = std::max(dx, std::abs(w.x(i) - w.xprox(i)));
+      Scalar sc = Scalar(1);
+      for (int i = 0; i < w.n; ++i) {
+        Scalar hx = Scalar(0);
+        for (int j = 0; j < w.n; ++j) hx += w.H(i, j) * w.x(j);
+        sc = std::max(sc, std::max(std::abs(hx), std::abs(w.g(i))));
+      }
+      if (w.rho * dx <= s.opt_tol * sc) break;
+      if (outer >= s.max_outer) {
+        st = Status::iteration_limit;
+        break;
+      }
+      w.xprox = w.x;
+      set_g0(w);
+      st = dual_cleanup(w, s);
+    }
+    res.outer_iterations = outer;
+    return finish(w, res, st);
+  }
+
+ private:
+  static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
+  static bool bound_ok(Scalar lo, Scalar hi) {
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    return !std::isnan(lo) && !std::isnan(hi) && lo != inf && hi != -inf;
+  }
+  static Scalar max_diag(const Workspace& w) {
+    Scalar m = Scalar(0);
+    for (int i = 0; i < w.n; ++i) m = std::max(m, std::abs(w.H(i, i)));
+    return m;
+  }
+  // L L' = H + shift I; false when a pivot is <= thr (or not finite).
+  static bool cholesky(Workspace& w, Scalar shift, Scalar thr) {
+    const int n = w.n;
+    w.L.setZero();
+    for (int j = 0; j < n; ++j) {
+      Scalar d = w.H(j, j) + shift;
+      for (int k = 0; k < j; ++k) d -= w.L(j, k) * w.L(j, k);
+      if (!(d > thr) || !std::isfinite(d)) return false;
+      const Scalar ljj = std::sqrt(d);
+      w.L(j, j) = ljj;
+      for (int i = j + 1; i < n; ++i) {
+        Scalar v = w.H(i, j);
+        for (int k = 0; k < j; ++k) v -= w.L(i, k) * w.L(j, k);
+        w.L(i, j) = v / ljj;
+      }
+    }
+    return true;
+  }
+  static void set_g0(Workspace& w) {
+    for (int i = 0; i < w.n; ++i) w.g0(i) = w.g(i) - w.rho * w.xprox(i);
+  }
+  static bool finite(Scalar v) { return std::isfinite(v); }
+  // np = side * row, and its right-hand side b (np'x >= b).
+  static Scalar load_normal(Workspace& w, int row, int sd) {
+    for (int j = 0; j < w.n; ++j) w.np(j) = Scalar(sd) * w.A(row, j);
+    return sd > 0 ? w.lo(row) : -w.hi(row);
+  }
+  // d = J' np; returns |d2| / |d| where d2 = d(q:n).
+  static Scalar compute_d(Workspace& w) {
+    const int n = w.n;
+    Scalar all = Scalar(0), tail = Scalar(0);
+    for (int k = 0; k < n; ++k) {
+      Scalar v = Scalar(0);
+      for (int i = 0; i < n; ++i) v += w.J(i, k) * w.np(i);
+      w.d(k) = v;
+      all += v * v;
+      if (k >= w.q) tail += v * v;
+    }
+    if (all == Scalar(0)) return Scalar(0);
+    return std::sqrt(tail / all);
+  }
+  // Adds np (with d = J' np already computed) to the active set.
+  static void add_active(Workspace& w, int row, int sd, bool lock, Scalar mult) {
+    const int n = w.n, q = w.q;
+    for (int j = n - 1; j >= q + 1; --j) {
+      Scalar cc = w.d(j - 1), ss = w.d(j);
+      const Scalar h = std::hypot(cc, ss);
+      if (h == Scalar(0)) continue;
+      w.d(j) = Scalar(0);
+      ss /= h;
+      cc /= h;
+      if (cc < Scalar(0)) {
+        cc = -cc;
+        ss = -ss;
+        w.d(j - 1) = -h;
+      } else {
+        w.d(j - 1) = h;
+      }
+      const Scalar xny = ss / (Scalar(1) + cc);
+      for (int k = 0; k < n; ++k) {
+        const Scalar t1 = w.J(k, j - 1), t2 = w.J(k, j);
+        w.J(k, j - 1) = t1 * cc + t2 * ss;
+        w.J(k, j) = xny * (t1 + w.J(k, j - 1)) - t2;
+      }
+    }
+    for (int i = 0; i <= q; ++i) w.R(i, q) = w.d(i);
+    for (int i = q + 1; i < n; ++i) w.R(i, q) = Scalar(0);
+    w.act[q] = row;
+    w.side[q] = static_cast<std::int8_t>(sd);
+    w.locked[q] = lock;
+    w.u(q) = mult;
+    w.state[row] = lock ? std::int8_t(2) : static_cast<std::int8_t>(sd);
+    w.q = q + 1;
+  }
+  // Removes active constraint at position l.
+  static void drop_active(Workspace& w, int l) {
+    const int n = w.n;
+    w.state[w.act[l]] = (w.lo(w.act[l]) == w.hi(w.act[l])) ? std::int8_t(3) : std::int8_t(0);
+    for (int j = l; j < w.q - 1; ++j) {
+      w.act[j] = w.act[j + 1];
+      w.side[j] = w.side[j + 1];
+      w.locked[j] = w.locked[j + 1];
+      w.u(j) = w.u(j + 1);
+      for (int i = 0; i < n; ++i) w.R(i, j) = w.R(i, j + 1);
+    }
+    w.q -= 1;
+    const int q = w.q;
+    for (int i = 0; i < n; ++i) w.R(i, q) = Scalar(0);
+    for (int j = l; j < q; ++j) {
+      Scalar cc = w.R(j, j), ss = w.R(j + 1, j);
+      const Scalar h = std::hypot(cc, ss);
+      if (h == Scalar(0)) continue;
+      cc /= h;
+      ss /= h;
+      w.R(j + 1, j) = Scalar(0);
+      if (cc < Scalar(0)) {
+        w.R(j, j) = -h;
+        cc = -cc;
+        ss = -ss;
+      } else {
+        w.R(j, j) = h;
+      }
+      const Scalar xny = ss / (Scalar(1) + cc);
+      for (int k = j + 1; k < q; ++k) {
+        const Scalar t1 = w.R(j, k), t2 = w.R(j + 1, k);
+        w.R(j, k) = t1 * cc + t2 * ss;
+        w.R(j + 1, k) = xny * (t1 + w.R(j, k)) - t2;
+      }
+      for (int k = 0; k < n; ++k) {
+        const Scalar t1 = w.J(k, j), t2 = w.J(k, j + 1);
+        w.J(k, j) = t1 * cc + t2 * ss;
+        w.J(k, j + 1) = xny * (w.J(k, j) + t1) - t2;
+      }
+    }
+  }
+  static bool try_add(Workspace& w, const Settings& s, int row, int sd, bool lock) {
+    load_normal(w, row, sd);
+    if (w.q >= w.n || compute_d(w) <= s.dep_tol) return false;
+    add_active(w, row, sd, lock, Scalar(0));
+    return true;
+  }
+  static Status init_working_set(Workspace& w, const ActiveSet* warm, const Settings& s) {
+    w.J = w.Linv_t;
+    w.R.setZero();
+    w.q = 0;
+    w.state.fill(0);
+    for (int r = 0; r < w.nc; ++r) {
+      if (w.lo(r) == w.hi(r)) {
+        if (!try_add(w, s, r, +1, true)) w.state[r] = 3;
+      }
+    }
+    // Dependent equalities: consistent ones are redundant (state 4, never looked at again);
+    // inconsistent ones make the problem infeasible. Checked at the minimiser of x'Gx on the
+    // equalities (g0 = 0), so that a huge unconstrained step cannot mask the residual.
+    w.z = w.g0;
+    w.g0.setZero();
+    primal_dual_from_factors(w);
+    w.g0 = w.z;
+    for (int r = 0; r < w.nc; ++r) {
+      if (w.state[r] != 3) continue;
+      Scalar ax = Scalar(0), mag = Scalar(0);
+      for (int j = 0; j < w.n; ++j) {
+        ax += w.A(r, j) * w.x(j);
+        mag = std::max(mag, std::abs(w.A(r, j) * w.x(j)));
+      }
+      if (std::abs(ax - w.lo(r)) > Scalar(100) * s.feas_tol * (Scalar(1) + std::max(std::abs(w.lo(r)), mag)))
+        return Status::infeasible;
+      w.state[r] = 4;
+    }
+    if (warm == nullptr) return Status::solved;
+    for (int i = 0; i < w.ni + w.n; ++i) {
+      const int a = i < w.ni ? warm->ineq[i] : warm->bound[i - w.ni];
+      const int r = w.ne + i;
+      if (a == 0 || w.state[r] != 0) continue;
+      const int sd = a < 0 ? +1 : -1;
+      if (sd > 0 && !finite(w.lo(r))) continue;
+      if (sd < 0 && !finite(w.hi(r))) continue;
+      try_add(w, s, r, sd, false);
+    }
+    return Status::solved;
+  }
+  // x and u from the factors for the current active set (equality-constrained minimiser).
+  static void primal_dual_from_factors(Workspace& w) {
+    const int n = w.n, q = w.q;
+    for (int i = 0; i < q; ++i) {  // y1 = R^{-T} b
+      const int row = w.act[i];
+      Scalar v = w.side[i] > 0 ? w.lo(row) : -w.hi(row);
+      for (int k = 0; k < i; ++k) v -= w.R(k, i) * w.y(k);
+      w.y(i) = v / w.R(i, i);
+    }
+    for (int k = 0; k < n; ++k) {
+      Scalar jg = Scalar(0);
+      for (int i = 0; i < n; ++i) jg += w.J(i, k) * w.g0(i);
+      w.r(k) = jg;  // J' g0
+    }
+    for (int i = 0; i < n; ++i) {
+      Scalar v = Scalar(0);
+      for (int k = 0; k < q; ++k) v += w.J(i, k) * w.y(k);
+      for (int k = q; k < n; ++k) v -= w.J(i, k) * w.r(k);
+      w.x(i) = v;
+    }
+    for (int i = q - 1; i >= 0; --i) {  // R u = y1 + J1' g0
+      Scalar v = w.y(i) + w.r(i);
+      for (int k = i + 1; k < q; ++k) v -= w.R(i, k) * w.u(k);
+      w.u(i) = v / w.R(i, i);
+    }
+  }
+  // Recompute x, u; drop active inequalities with negative multipliers until dual feasible.
+  static Status dual_cleanup(Workspace& w, const Settings& s) {
+    while (true) {
+      primal_dual_from_factors(w);
+      int worst = -1;
+      Scalar umax = Scalar(0);
+      for (int j = 0; j < w.q; ++j) umax = std::max(umax, std::abs(w.u(j)));
+      Scalar wv = -Scalar(100) * eps() * (Scalar(1) + umax);
+      for (int j = 0; j < w.q; ++j)
+        if (!w.locked[j] && w.u(j) < wv) {
+          wv = w.u(j);
+          worst = j;
+        }
+      for (int i = 0; i < w.n; ++i)
+        if (!finite(w.x(i))) return Status::numerical_failure;
+      if (worst < 0) return Status::solved;
+      if (w.iterations >= s.max_iter) return Status::iteration_limit;
+      drop_active(w, worst);
+      ++w.iterations;
+    }
+  }
+  static Status gi_loop(Workspace& w, const Settings& s) {
+    const int n = w.n;
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    while (true) {
+      int p = -1, ps = 0;
+      Scalar best = Scalar(0);
+      for (int r = 0; r < w.nc; ++r) {
+        const std::int8_t st = w.state[r];
+        if (st == 1 || st == -1 || st == 2 || st == 4) continue;
+        const Scalar lo = w.lo(r), hi = w.hi(r);
+        if (!finite(lo) && !finite(hi)) continue;
+        Scalar ax = Scalar(0), mag = Scalar(0);
+        for (int j = 0; j < n; ++j) {
+          const Scalar t = w.A(r, j) * w.x(j);
+          ax += t;
+          mag = std::max(mag, std::abs(t));
+        }
+        if (finite(lo)) {
+          const Scalar v = lo - ax;
+          if (v > s.feas_tol * (Scalar(1) + std::max(std::abs(lo), mag)) && v > best) {
+            best = v;
+            p = r;
+            ps = +1;
+          }
+        }
+        if (finite(hi)) {
+          const Scalar v = ax - hi;
+          if (v > s.feas_tol * (Scalar(1) + std::max(std::abs(hi), mag)) && v > best) {
+            best = v;
+            p = r;
+            ps = -1;
+          }
+        }
+      }
+      if (p < 0) return Status::solved;
+      Scalar uplus = Scalar(0);
+      while (true) {
+        if (w.iterations >= s.max_iter) return Status::iteration_limit;
+        const Scalar bp = load_normal(w, p, ps);
+        const Scalar dep = compute_d(w);
+        const int q = w.q;
+        Scalar zn = Scalar(0);  // z'np = |d2|^2
+        for (int i = 0; i < n; ++i) {
+          Scalar v = Scalar(0);
+          for (int k = q; k < n; ++k) v += w.J(i, k) * w.d(k);
+          w.z(i) = v;
+        }
+        for (int k = q; k < n; ++k) zn += w.d(k) * w.d(k);
+        for (int i = q - 1; i >= 0; --i) {  // r = R^{-1} d1
+          Scalar v = w.d(i);
+          for (int k = i + 1; k < q; ++k) v -= w.R(i, k) * w.r(k);
+          w.r(i) = v / w.R(i, i);
+        }
+        Scalar t1 = inf;
+        int l = -1;
+        for (int j = 0; j < q; ++j) {
+          if (w.locked[j] || !(w.r(j) > Scalar(0))) continue;
+          const Scalar t = w.u(j) / w.r(j);
+          if (t < t1) {
+            t1 = t;
+            l = j;
+          }
+        }
+        ++w.iterations;
+        if (dep <= s.dep_tol || q >= n) {
+          if (l < 0) return Status::infeasible;
+          for (int j = 0; j < q; ++j) w.u(j) -= t1 * w.r(j);
+          uplus += t1;
+          drop_active(w, l);
+          continue;
+        }
+        Scalar sp = -bp;
+        for (int i = 0; i < n; ++i) sp += w.np(i) * w.x(i);
+        Scalar t2 = -sp / zn;
+        if (!(t2 > Scalar(0))) t2 = Scalar(0);
+        if (!finite(t2)) return Status::numerical_failure;
+        const Scalar t = std::min(t1, t2);
+        for (int i = 0; i < n; ++i) w.x(i) += t * w.z(i);
+        for (int j = 0; j < q; ++j) w.u(j) -= t * w.r(j);
+        uplus += t;
+        if (t2 <= t1) {
+          add_active(w, p, ps, false, uplus);
+          break;
+        }
+        drop_active(w, l);
+      }
+    }
+  }
+  static Status finish(Workspace& w, Result& res, Status st) {
+    const int n = w.n;
+    res.status = st;
+    res.iterations = w.iterations;
+    res.x.setZero();
+    for (int i = 0; i < n; ++i) res.x(i) = w.x(i);
+    res.y_eq.setZero();
+    res.y_in.setZero();
+    res.y_bound.setZero();
+    res.active.clear();
+    for (int j = 0; j < w.q; ++j) {
+      const int row = w.act[j];
+      const Scalar val = -w.u(j) * Scalar(w.side[j]) / w.scale(row);
+      const bool eq_row = w.lo(row) == w.hi(row);
+      if (row < w.ne) {
+        res.y_eq(row) += val;
+      } else if (row < w.ne + w.ni) {
+        res.y_in(row - w.ne) += val;
+        if (!eq_row) res.active.ineq[row - w.ne] = w.side[j] > 0 ? std::int8_t(-1) : std::int8_t(1);
+      } else {
+        res.y_bound(row - w.ne - w.ni) += val;
+        if (!eq_row)
+          res.active.bound[row - w.ne - w.ni] = w.side[j] > 0 ? std::int8_t(-1) : std::int8_t(1);
+      }
+    }
+    Scalar obj = Scalar(0);
+    for (int i = 0; i < n; ++i) {
+      Scalar hx = Scalar(0);
+      for (int j = 0; j < n; ++j) hx += w.H(i, j) * w.x(j);
+      obj += w.x(i) * (Scalar(0.5) * hx + w.g(i));
+    }
+    res.objective = obj;
+    Scalar viol = Scalar(0);
+    for (int r = 0; r < w.nc; ++r) {
+      Scalar ax = Scalar(0);
+      for (int j = 0; j < n; ++j) ax += w.A(r, j) * w.x(j);
+      Scalar v = Scalar(0);
+      if (finite(w.lo(r))) v = std::max(v, w.lo(r) - ax);
+      if (finite(w.hi(r))) v = std::max(v, ax - w.hi(r));
+      viol = std::max(viol, v * w.scale(r));
+    }
+    res.max_violation = viol;
+    return st;
+  }
+
+  Settings settings_{};
+  Workspace ws_{};
+};
+
+}  // namespace fmp

@@ -1,0 +1,48 @@
+// All mutable state of the QP solver, in fixed-size storage (sizeof known at compile time).
+// It is meant to live as a static or member object (for many rows it is tens of KiB).
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+namespace fmp {
+
+template <typename Scalar, int NV, int NE, int NI>
+struct QpWorkspace {
+  static constexpr int NC = NE + NI + NV;  // all rows: equalities, general rows, bounds
+  using Vec = Eigen::Matrix<Scalar, NV, 1>;
+  using Mat = Eigen::Matrix<Scalar, NV, NV>;
+
+  // Problem data after setup (rows normalised to unit length; bounds are unit rows).
+  int n = 0, ne = 0, ni = 0, nc = 0;
+  Mat H = Mat::Zero();
+  Vec g = Vec::Zero();
+  Eigen::Matrix<Scalar, NC, NV> A = Eigen::Matrix<Scalar, NC, NV>::Zero();
+  Eigen::Matrix<Scalar, NC, 1> lo = Eigen::Matrix<Scalar, NC, 1>::Zero();
+  Eigen::Matrix<Scalar, NC, 1> hi = Eigen::Matrix<Scalar, NC, 1>::Zero();
+  Eigen::Matrix<Scalar, NC, 1> scale = Eigen::Matrix<Scalar, NC, 1>::Ones();  // row norms
+  bool ready = false;       // setup succeeded
+  bool trivially_infeasible = false;  // some l > u
+  Scalar rho = Scalar(0);   // proximal weight (0: H positive definite, single solve)
+
+  // Factors of the Goldfarb-Idnani method: G = H + rho I = L L', J = L^{-T} Q, and R upper
+  // triangular with J' N = [R; 0] for the active normals N.
+  Mat L = Mat::Zero();
+  Mat Linv_t = Mat::Zero();  // L^{-T}, the starting J
+  Mat J = Mat::Zero();
+  Mat R = Mat::Zero();
+  int q = 0;                           // active count
+  std::array<int, NV> act{};           // active row index
+  std::array<std::int8_t, NV> side{};  // +1: a'x >= lo, -1: a'x <= hi
+  std::array<bool, NV> locked{};       // equality (free multiplier, never dropped)
+  Vec u = Vec::Zero();                 // multipliers of active rows (>= 0 unless locked)
+  // 0 free, +-1 active side, 2 equality active, 3 dependent equality, 4 redundant equality
+  std::array<std::int8_t, NC> state{};
+
+  // Iterates and scratch vectors.
+  Vec x = Vec::Zero(), xprox = Vec::Zero(), g0 = Vec::Zero();
+  Vec d = Vec::Zero(), z = Vec::Zero(), r = Vec::Zero(), np = Vec::Zero(), y = Vec::Zero();
+  int iterations = 0;
+};
+
+}  // namespace fmp

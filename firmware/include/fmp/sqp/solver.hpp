@@ -1,0 +1,390 @@
+// Line-search SQP in fixed memory.
+//  - QP subproblem: min 1/2 d'Bd + grad'd  s.t. c_E + J_E d = 0, c_I + J_I d >= 0,
+//    xl <= x + d <= xu, solved by fmp::QpSolver (Goldfarb-Idnani), warm started from the
+//    previous active set.
+//  - B: damped BFGS (Powell, theta = 0.2 rule) on the Lagrangian gradient, always positive
+//    definite; the first update is scaled (Shanno-Phua y'y / s'y).
+//  - Globalisation: l1 exact penalty phi = f + nu (|c_E|_1 + |min(0, c_I)|_1), Armijo
+//    backtracking on its directional derivative; nu >= 1.5 |lambda|_inf, never decreased.
+//  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
+//    (slacks p, n >= 0 on equalities, t >= 0 on inequalities, weight nu) is solved instead.
+//    A pure feasibility QP (no objective term) measures the best linearised violation
+//    reduction; when it is ~0 at a point with nonzero violation, x is a stationary point of the
+//    violation and the problem is declared Status::infeasible (x = least-violation point).
+//  - Convergence: |grad L|_inf <= tol_opt max(1, |multipliers|_inf), complementarity likewise,
+//    max violation <= tol_feas.
+// Cost per iteration: one evaluation per line-search trial, one QP setup (O(n^3) Cholesky of B,
+// n = NX) and solve; the BFGS update is O(n^2).
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "fmp/clock.hpp"
+#include "fmp/qp.hpp"
+#include "fmp/sqp/types.hpp"
+#include "fmp/status.hpp"
+
+namespace fmp {
+
+template <typename Scalar, int NX, int NE, int NI>
+struct SqpWorkspace {
+  static constexpr int NXE = NX + 2 * NE + NI;  // elastic QP: d, p, n, t
+  using Vec = Eigen::Matrix<Scalar, NX, 1>;
+  using Qp = QpSolver<Scalar, NX, NE, NI>;
+  using QpE = QpSolver<Scalar, NXE, NE, NI>;
+  typename Qp::Problem qp_problem{};
+  typename Qp::Workspace qp{};
+  typename Qp::Result qp_result{};
+  typename QpE::Problem eqp_problem{};
+  typename QpE::Workspace eqp{};
+  typename QpE::Result eqp_result{};
+  NlpEvaluation<Scalar, NX, NE, NI> ev{}, trial{};
+  Eigen::Matrix<Scalar, NX, NX> B = Eigen::Matrix<Scalar, NX, NX>::Identity();
+  Vec x = Vec::Zero(), xt = Vec::Zero(), d = Vec::Zero(), xl = Vec::Zero(), xu = Vec::Zero();
+  Vec s = Vec::Zero(), y = Vec::Zero(), Bs = Vec::Zero(), gl = Vec::Zero();
+  Eigen::Matrix<Scalar, NE, 1> lE = Eigen::Matrix<Scalar, NE, 1>::Zero();
+  Eigen::Matrix<Scalar, NI, 1> lI = Eigen::Matrix<Scalar, NI, 1>::Zero();
+  Vec z = Vec::Zero();
+};
+
+template <typename Problem>
+class SqpSolver {
+ public:
+  using Scalar = typename Problem::Scalar;
+  static constexpr int NX = Problem::NX, NE = Problem::NE, NI = Problem::NI;
+  using Settings = SqpSettings<Scalar>;
+  using Workspace = SqpWorkspace<Scalar, NX, NE, NI>;
+  using Result = SqpResult<Scalar, NX, NE, NI>;
+  using Start = SqpStart<Scalar, NX, NE, NI>;
+  using Eval = NlpEvaluation<Scalar, NX, NE, NI>;
+  using Vec = Eigen::Matrix<Scalar, NX, 1>;
+
+  template <class Clock = NullClock>
+  static Status solve(const Problem& prob, const Settings& set, const Start& start, Workspace& w,
+                      Result& res, const Clock& clock = Clock{}) {
+    res = Result{};
+    if (validate(set) != Status::solved) return res.status = Status::bad_settings;
+    const std::uint64_t t0 = clock.now_us();
+    prob.bounds(w.xl, w.xu);
+    for (int i = 0; i < NX; ++i) {
+      if (std::isnan(w.xl(i)) || std::isnan(w.xu(i)) || w.xl(i) > w.xu(i) ||
+          w.xl(i) == inf() || w.xu(i) == -inf())
+        return res.status = Status::bad_input;
+      if (!std::isfinite(start.x(i))) return res.status = Status::bad_input;
+      w.x(i) = std::min(std::max(start.x(i), w.xl(i)), w.xu(i));
+    }
+    w.lE.setZero();
+    w.lI.setZero();
+    w.z.setZero();
+    if (start.has_multipliers) {
+      if (!start.lambda_E.allFinite() || !start.lambda_I.allFinite() || !start.z.allFinite())
+        return res.status = Status::bad_input;
+      w.lE = start.lambda_E;
+      w.lI = start.lambda_I.cwiseMax(Scalar(0));
+      w.z = start.z;
+    }
+    bool scale_first = true;
+    w.B.setIdentity();
+    if (start.has_hessian) {
+      if (!start.B.allFinite()) return res.status = Status::bad_input;
+      w.B = Scalar(0.5) * (start.B + start.B.transpose());
+      scale_first = false;
+    }
+    if (!evaluate(prob, w.x, w.ev)) return finish(w, res, Status::numerical_failure, 0, 0);
+    Scalar nu = set.penalty_init;
+    if (start.has_multipliers) nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w)), set.penalty_max);
+    w.qp_result.active.clear();
+    w.eqp_result.active.clear();
+    int elastic_its = 0;
+    bool warm_qp = false;
+    for (int it = 0;; ++it) {
+      res.iterations = it;
+      res.elastic_iterations = elastic_its;
+      res.penalty = nu;
+      // Converged with the current multipliers?
+      if ((it > 0 || start.has_multipliers) && converged(w, set, res)) return finish(w, res, Status::solved, it, elastic_its);
+      if (it >= set.max_iter) return finish(w, res, Status::iteration_limit, it, elastic_its);
+      if (set.time_budget_us > 0 && clock.now_us() - t0 >= set.time_budget_us)
+        return finish(w, res, Status::time_limit, it, elastic_its);
+      // ---- QP subproblem ----
+      const Scalar viol = violation_l1(w.ev);
+      Scalar lin_viol = Scalar(0);  // linearised l1 violation at d
+      bool elastic = false, feasibility_only = false;
+      Status qs = solve_qp(w, set, warm_qp);
+      warm_qp = true;
+      // Multipliers beyond the penalty cap mean the linearisation is (nearly) inconsistent:
+      // treat as inconsistent and go elastic.
+      if (qs == Status::solved && Scalar(1.5) * qp_max_multiplier(w) > set.penalty_max) qs = Status::infeasible;
+      if (qs == Status::solved) {
+        w.d = w.qp_result.x;
+        w.lE = -w.qp_result.y_eq;
+        w.lI = (-w.qp_result.y_in).cwiseMax(Scalar(0));
+        w.z = -w.qp_result.y_bound;
+        nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w) + set.tol_opt), set.penalty_max);
+      } else {
+        // Elastic mode. First: can the linearised violation be reduced at all?
+        elastic = true;
+        ++elastic_its;
+        qs = solve_elastic(w, set, Scalar(1), false);
+        if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+        const Scalar best_reduction = viol - slack_sum(w);
+        if (std::sqrt(Scalar(2) * std::max(best_reduction, Scalar(0))) <= set.tol_opt * std::max(Scalar(1), viol) &&
+            viol > set.tol_feas) {
+          return finish(w, res, Status::infeasible, it, elastic_its);
+        }
+        // Then with the objective; raise nu until the step achieves a fair share of it.
+        bool ok = false;
+        while (true) {
+          qs = solve_elastic(w, set, nu, true);
+          if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+          if (viol - slack_sum(w) >= Scalar(0.1) * best_reduction) {
+            ok = true;
+            break;
+          }
+          if (nu >= set.penalty_max) break;
+          nu = std::min(nu * Scalar(10), set.penalty_max);
+        }
+        if (!ok) {  // penalty at its cap: take the pure feasibility step, merit = violation
+          qs = solve_elastic(w, set, Scalar(1), false);
+          if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+          feasibility_only = true;
+        }
+        lin_viol = slack_sum(w);
+        for (int i = 0; i < NX; ++i) w.d(i) = w.eqp_result.x(i);
+        w.lE = -w.eqp_result.y_eq;
+        w.lI = (-w.eqp_result.y_in).cwiseMax(Scalar(0));
+        for (int i = 0; i < NX; ++i) w.z(i) = -w.eqp_result.y_bound(i);
+      }
+      // ---- line search on the l1 merit ----
+      const Scalar wf = feasibility_only ? Scalar(0) : Scalar(1);  // weight of f in the merit
+      const Scalar wv = feasibility_only ? Scalar(1) : nu;
+      const Scalar phi0 = wf * w.ev.f + wv * viol;
+      Scalar D = wf * w.ev.grad.dot(w.d) - wv * (viol - lin_viol);
+      if (!feasibility_only) D = std::min(D, -Scalar(0.5) * w.d.dot(w.B * w.d));
+      const Scalar dn = w.d.template lpNorm<Eigen::Infinity>();
+      if (dn <= Scalar(10) * eps() * (Scalar(1) + w.x.template lpNorm<Eigen::Infinity>())) {
+        // Null step: x is a KKT point of the QP model.
+        if (!elastic && violation_inf(w, w.ev) <= set.tol_feas) {
+          converged(w, set, res);
+          return finish(w, res, Status::solved, it + 1, elastic_its);
+        }
+      }
+      Scalar alpha = Scalar(1);
+      bool accepted = false;
+      for (int bt = 0; bt < set.max_backtracks; ++bt) {
+        for (int i = 0; i < NX; ++i) w.xt(i) = std::min(std::max(w.x(i) + alpha * w.d(i), w.xl(i)), w.xu(i));
+        if (evaluate(prob, w.xt, w.trial)) {
+          const Scalar phi = wf * w.trial.f + wv * violation_l1(w.trial);
+          if (phi <= phi0 + set.armijo * alpha * D) {
+            accepted = true;
+            break;
+          }
+        }
+        alpha *= Scalar(0.5);
+      }
+      if (!accepted) {
+        // No decrease along d (e.g. rounding at the solution): accept if converged, else
+        // restart the Hessian approximation; twice in a row is a failure.
+        if (violation_inf(w, w.ev) <= set.tol_feas && converged(w, set, res))
+          return finish(w, res, Status::solved, it + 1, elastic_its);
+        if (w.B.isIdentity()) return finish(w, res, Status::numerical_failure, it + 1, elastic_its);
+        w.B.setIdentity();
+        scale_first = true;
+        continue;
+      }
+      // ---- damped BFGS on grad L with the new multipliers ----
+      w.s = w.xt - w.x;
+      w.gl = lagrangian_gradient(w.trial, w) - lagrangian_gradient(w.ev, w);
+      w.y = w.gl;
+      w.x = w.xt;
+      w.ev = w.trial;
+      bfgs_update(w, scale_first);
+    }
+  }
+
+  // Convenience: cold start from x0.
+  template <class Clock = NullClock>
+  static Status solve(const Problem& prob, const Settings& set, const Vec& x0, Workspace& w,
+                      Result& res, const Clock& clock = Clock{}) {
+    Start st;
+    st.x = x0;
+    return solve(prob, set, st, w, res, clock);
+  }
+
+ private:
+  static Scalar inf() { return std::numeric_limits<Scalar>::infinity(); }
+  static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
+
+  static bool evaluate(const Problem& prob, const Vec& x, Eval& e) {
+    if (!prob.evaluate(x, e)) return false;
+    return std::isfinite(e.f) && e.grad.allFinite() && e.cE.allFinite() && e.JE.allFinite() &&
+           e.cI.allFinite() && e.JI.allFinite();
+  }
+  static Scalar violation_l1(const Eval& e) {
+    Scalar v = Scalar(0);
+    for (int i = 0; i < NE; ++i) v += std::abs(e.cE(i));
+    for (int i = 0; i < NI; ++i) v += std::max(Scalar(0), -e.cI(i));
+    return v;
+  }
+  static Scalar violation_inf(const Workspace& w, const Eval& e) {
+    Scalar v = Scalar(0);
+    for (int i = 0; i < NE; ++i) v = std::max(v, std::abs(e.cE(i)));
+    for (int i = 0; i < NI; ++i) v = std::max(v, -e.cI(i));
+    for (int i = 0; i < NX; ++i) v = std::max({v, w.xl(i) - w.x(i), w.x(i) - w.xu(i)});
+    return v;
+  }
+  static Scalar qp_max_multiplier(const Workspace& w) {
+    Scalar m = Scalar(0);
+    for (int i = 0; i < NE; ++i) m = std::max(m, std::abs(w.qp_result.y_eq(i)));
+    for (int i = 0; i < NI; ++i) m = std::max(m, std::abs(w.qp_result.y_in(i)));
+    return m;
+  }
+  static Scalar max_multiplier(const Workspace& w) {
+    Scalar m = Scalar(0);
+    for (int i = 0; i < NE; ++i) m = std::max(m, std::abs(w.lE(i)));
+    for (int i = 0; i < NI; ++i) m = std::max(m, std::abs(w.lI(i)));
+    return m;
+  }
+  static Vec lagrangian_gradient(const Eval& e, const Workspace& w) {
+    Vec g = e.grad;
+    for (int i = 0; i < NE; ++i)
+      for (int j = 0; j < NX; ++j) g(j) -= e.JE(i, j) * w.lE(i);
+    for (int i = 0; i < NI; ++i)
+      for (int j = 0; j < NX; ++j) g(j) -= e.JI(i, j) * w.lI(i);
+    return g;
+  }
+  static bool converged(const Workspace& w, const Settings& set, Result& res) {
+    const Vec gl = lagrangian_gradient(w.ev, w);
+    Scalar scale = Scalar(1);
+    for (int i = 0; i < NX; ++i) scale = std::max(scale, std::abs(w.z(i)));
+    scale = std::max(scale, max_multiplier(w));
+    Scalar stat = Scalar(0), comp = Scalar(0);
+    for (int i = 0; i < NX; ++i) {
+      // Bound multipliers: estimated as the part of grad L that the active bounds absorb.
+      Scalar zi = w.z(i);
+      const bool at_lo = std::isfinite(w.xl(i)) && w.x(i) - w.xl(i) <= set.tol_feas * (Scalar(1) + std::abs(w.xl(i)));
+      const bool at_hi = std::isfinite(w.xu(i)) && w.xu(i) - w.x(i) <= set.tol_feas * (Scalar(1) + std::abs(w.xu(i)));
+      if (at_lo && gl(i) > Scalar(0)) zi = gl(i);
+      else if (at_hi && gl(i) < Scalar(0)) zi = gl(i);
+      else if (!at_lo && !at_hi) zi = Scalar(0);
+      stat = std::max(stat, std::abs(gl(i) - zi));
+    }
+    for (int i = 0; i < NI; ++i) comp = std::max(comp, std::abs(w.lI(i) * std::max(w.ev.cI(i), Scalar(0))));
+    res.stationarity = stat / scale;
+    res.complementarity = comp / scale;
+    return res.stationarity <= set.tol_opt && res.complementarity <= set.tol_opt &&
+           violation_inf(w, w.ev) <= set.tol_feas;
+  }
+  static Status solve_qp(Workspace& w, const Settings& set, bool warm) {
+    auto& p = w.qp_problem;
+    p.n = NX;
+    p.ne = NE;
+    p.ni = NI;
+    p.H = w.B;
+    p.g = w.ev.grad;
+    p.A_eq = w.ev.JE;
+    p.b_eq = -w.ev.cE;
+    p.C = w.ev.JI;
+    p.l = -w.ev.cI;
+    p.u.setConstant(inf());
+    p.xl = w.xl - w.x;
+    p.xu = w.xu - w.x;
+    using Qp = typename Workspace::Qp;
+    Status st = Qp::setup(w.qp, p, set.qp);
+    if (st != Status::solved) return st;
+    const auto active = w.qp_result.active;
+    return Qp::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr);
+  }
+  // Elastic QP. with_objective = false: pure feasibility (grad term dropped).
+  static Status solve_elastic(Workspace& w, const Settings& set, Scalar weight, bool with_objective) {
+    constexpr int NXE = Workspace::NXE;
+    auto& p = w.eqp_problem;
+    p.n = NXE;
+    p.ne = NE;
+    p.ni = NI;
+    Scalar bmax = Scalar(1);
+    for (int i = 0; i < NX && with_objective; ++i) bmax = std::max(bmax, std::abs(w.B(i, i)));
+    const Scalar delta = std::cbrt(eps()) * bmax;
+    p.H.setZero();
+    // The feasibility QP uses the identity metric: its reduction ~ |violation slope|^2 / 2
+    // measures stationarity of the violation independently of the BFGS scaling.
+    if (with_objective) {
+      p.H.template topLeftCorner<NX, NX>() = w.B;
+    } else {
+      for (int i = 0; i < NX; ++i) p.H(i, i) = Scalar(1);
+    }
+    for (int i = NX; i < NXE; ++i) p.H(i, i) = delta;
+    p.g.setConstant(weight);
+    for (int i = 0; i < NX; ++i) p.g(i) = with_objective ? w.ev.grad(i) : Scalar(0);
+    p.A_eq.setZero();
+    p.A_eq.template leftCols<NX>() = w.ev.JE;
+    for (int i = 0; i < NE; ++i) {
+      p.A_eq(i, NX + i) = Scalar(-1);
+      p.A_eq(i, NX + NE + i) = Scalar(1);
+    }
+    p.b_eq = -w.ev.cE;
+    p.C.setZero();
+    p.C.template leftCols<NX>() = w.ev.JI;
+    for (int i = 0; i < NI; ++i) p.C(i, NX + 2 * NE + i) = Scalar(1);
+    p.l = -w.ev.cI;
+    p.u.setConstant(inf());
+    for (int i = 0; i < NX; ++i) {
+      p.xl(i) = w.xl(i) - w.x(i);
+      p.xu(i) = w.xu(i) - w.x(i);
+    }
+    for (int i = NX; i < NXE; ++i) {
+      p.xl(i) = Scalar(0);
+      p.xu(i) = inf();
+    }
+    using QpE = typename Workspace::QpE;
+    Status st = QpE::setup(w.eqp, p, set.qp);
+    if (st != Status::solved) return st;
+    const auto active = w.eqp_result.active;
+    return QpE::solve(w.eqp, set.qp, w.eqp_result, &active);
+  }
+  static Scalar slack_sum(const Workspace& w) {
+    Scalar s = Scalar(0);
+    for (int i = NX; i < Workspace::NXE; ++i) s += std::max(Scalar(0), w.eqp_result.x(i));
+    return s;
+  }
+  static void bfgs_update(Workspace& w, bool& scale_first) {
+    const Scalar ss = w.s.squaredNorm();
+    if (!(ss > Scalar(0))) return;
+    Scalar sy = w.s.dot(w.y);
+    if (scale_first && sy > Scalar(0)) {
+      const Scalar gamma = w.y.squaredNorm() / sy;
+      if (std::isfinite(gamma) && gamma > Scalar(0)) w.B = Eigen::Matrix<Scalar, NX, NX>::Identity() * gamma;
+    }
+    scale_first = false;
+    w.Bs = w.B * w.s;
+    const Scalar sBs = w.s.dot(w.Bs);
+    if (!(sBs > Scalar(0))) return;
+    if (sy < Scalar(0.2) * sBs) {  // Powell damping
+      const Scalar theta = Scalar(0.8) * sBs / (sBs - sy);
+      w.y = theta * w.y + (Scalar(1) - theta) * w.Bs;
+      sy = w.s.dot(w.y);
+    }
+    if (!(sy > Scalar(0))) return;
+    w.B.noalias() -= (w.Bs * w.Bs.transpose()) / sBs;
+    w.B.noalias() += (w.y * w.y.transpose()) / sy;
+    w.B = Scalar(0.5) * (w.B + w.B.transpose());
+    if (!w.B.allFinite()) w.B.setIdentity();
+  }
+  static Status finish(Workspace& w, Result& res, Status st, int it, int elastic_its) {
+    res.status = st;
+    res.x = w.x;
+    res.lambda_E = w.lE;
+    res.lambda_I = w.lI;
+    res.z = w.z;
+    res.B = w.B;
+    res.f = w.ev.f;
+    res.max_violation = violation_inf(w, w.ev);
+    res.iterations = it;
+    res.elastic_iterations = elastic_its;
+    return st;
+  }
+};
+
+}  // namespace fmp

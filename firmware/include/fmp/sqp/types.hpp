@@ -1,0 +1,109 @@
+// SQP problem concept, settings, start point, result.
+//
+// Problem concept (sizes compile-time):
+//   struct MyNlp {
+//     using Scalar = double;
+//     static constexpr int NX = 2, NE = 1, NI = 1;   // variables, equalities, inequalities
+//     // simple bounds (+-inf allowed)
+//     void bounds(Eigen::Matrix<Scalar, NX, 1>& xl, Eigen::Matrix<Scalar, NX, 1>& xu) const;
+//     // f, grad f, c_E(x) (= 0), J_E, c_I(x) (>= 0, the Hock-Schittkowski sign), J_I.
+//     // Return false if x cannot be evaluated.
+//     bool evaluate(const Eigen::Matrix<Scalar, NX, 1>& x, fmp::NlpEvaluation<Scalar, NX, NE, NI>& e) const;
+//   };
+// Multiplier convention: grad f = J_E' lambda_E + J_I' lambda_I + z, lambda_I >= 0, z >= 0 at
+// an active lower bound and <= 0 at an active upper bound.
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "fmp/qp/settings.hpp"
+#include "fmp/status.hpp"
+
+namespace fmp {
+
+template <typename Scalar, int NX, int NE, int NI>
+struct NlpEvaluation {
+  Scalar f = Scalar(0);
+  Eigen::Matrix<Scalar, NX, 1> grad = Eigen::Matrix<Scalar, NX, 1>::Zero();
+  Eigen::Matrix<Scalar, NE, 1> cE = Eigen::Matrix<Scalar, NE, 1>::Zero();
+  Eigen::Matrix<Scalar, NE, NX> JE = Eigen::Matrix<Scalar, NE, NX>::Zero();
+  Eigen::Matrix<Scalar, NI, 1> cI = Eigen::Matrix<Scalar, NI, 1>::Zero();
+  Eigen::Matrix<Scalar, NI, NX> JI = Eigen::Matrix<Scalar, NI, NX>::Zero();
+};
+
+template <typename Scalar>
+struct SqpSettings {
+  static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
+  int max_iter = 200;  // SQP iterations (QP solves + line search)
+  // Stationarity and complementarity, relative to max(1, |multipliers|_inf).
+  // double: ~1.5e-8, float: ~3.5e-4.
+  Scalar tol_opt = std::sqrt(eps());
+  // Max constraint violation (absolute). double: ~4e-10, float: ~7e-5.
+  Scalar tol_feas = std::pow(eps(), Scalar(0.6));
+  std::uint64_t time_budget_us = 0;  // 0: no time budget
+  Scalar penalty_init = Scalar(1);   // initial l1 penalty weight (raised as needed)
+  // Cap on the penalty weight; multipliers beyond it switch to elastic mode.
+  // double: ~6.7e7, float: ~2.9e3.
+  Scalar penalty_max = Scalar(1) / std::sqrt(eps());
+  Scalar armijo = Scalar(1e-4);      // sufficient decrease factor, in (0, 0.5)
+  int max_backtracks = 40;           // line search halvings
+  QpSettings<Scalar> qp{};           // settings of the QP subproblems
+};
+
+template <typename Scalar>
+Status validate(const SqpSettings<Scalar>& s) {
+  if (s.max_iter < 1 || s.max_backtracks < 1) return Status::bad_settings;
+  if (!qp_finite_positive(s.tol_opt) || !qp_finite_positive(s.tol_feas)) return Status::bad_settings;
+  if (!qp_finite_positive(s.penalty_init) || !qp_finite_positive(s.penalty_max) ||
+      s.penalty_init > s.penalty_max)
+    return Status::bad_settings;
+  if (!(s.armijo > Scalar(0) && s.armijo < Scalar(0.5))) return Status::bad_settings;
+  return validate(s.qp);
+}
+
+// Start point; optional multipliers and Hessian approximation (warm start, e.g. from a
+// previous SqpResult shifted by one step: see SqpStart::from).
+template <typename Scalar, int NX, int NE, int NI>
+struct SqpStart {
+  Eigen::Matrix<Scalar, NX, 1> x = Eigen::Matrix<Scalar, NX, 1>::Zero();
+  bool has_multipliers = false;
+  Eigen::Matrix<Scalar, NE, 1> lambda_E = Eigen::Matrix<Scalar, NE, 1>::Zero();
+  Eigen::Matrix<Scalar, NI, 1> lambda_I = Eigen::Matrix<Scalar, NI, 1>::Zero();
+  Eigen::Matrix<Scalar, NX, 1> z = Eigen::Matrix<Scalar, NX, 1>::Zero();
+  bool has_hessian = false;  // B must be symmetric positive definite
+  Eigen::Matrix<Scalar, NX, NX> B = Eigen::Matrix<Scalar, NX, NX>::Identity();
+
+  template <class Result>
+  static SqpStart from(const Result& r) {
+    SqpStart s;
+    s.x = r.x;
+    s.has_multipliers = true;
+    s.lambda_E = r.lambda_E;
+    s.lambda_I = r.lambda_I;
+    s.z = r.z;
+    s.has_hessian = true;
+    s.B = r.B;
+    return s;
+  }
+};
+
+template <typename Scalar, int NX, int NE, int NI>
+struct SqpResult {
+  Status status = Status::numerical_failure;
+  Eigen::Matrix<Scalar, NX, 1> x = Eigen::Matrix<Scalar, NX, 1>::Zero();
+  Eigen::Matrix<Scalar, NE, 1> lambda_E = Eigen::Matrix<Scalar, NE, 1>::Zero();
+  Eigen::Matrix<Scalar, NI, 1> lambda_I = Eigen::Matrix<Scalar, NI, 1>::Zero();
+  Eigen::Matrix<Scalar, NX, 1> z = Eigen::Matrix<Scalar, NX, 1>::Zero();  // bound multipliers
+  Eigen::Matrix<Scalar, NX, NX> B = Eigen::Matrix<Scalar, NX, NX>::Identity();  // final BFGS
+  Scalar f = Scalar(0);
+  Scalar max_violation = Scalar(0);  // max |c_E|, max(0, -c_I), bound violation
+  Scalar stationarity = Scalar(0);   // |grad L|_inf / max(1, |multipliers|_inf)
+  Scalar complementarity = Scalar(0);
+  Scalar penalty = Scalar(0);        // final l1 penalty weight
+  int iterations = 0;
+  int elastic_iterations = 0;
+};
+
+}  // namespace fmp

@@ -1,0 +1,6 @@
+# Reader for the dense QP text format of ../shared/testdata/qp (see its README).
+add_library(fmp_qp_io qp_io.cpp)
+add_library(fmp::qp_io ALIAS fmp_qp_io)
+target_include_directories(fmp_qp_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(fmp_qp_io PUBLIC fmp::firmware)
+fmp_warnings(fmp_qp_io)

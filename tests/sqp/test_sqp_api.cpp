@@ -1,0 +1,144 @@
+// SQP contract: infeasible NLP declared with the least-violation point, iteration cap, time
+// budget (fake clock, never real time), settings / input / evaluation failures.
+#include <catch2/catch.hpp>
+
+#include "hs_problems.hpp"
+
+namespace {
+
+// min (x-3)^2 + y^2  s.t.  1 - x^2 - y^2 >= 0  and  x - 2 >= 0: infeasible. The l1 violation
+// max(0, x^2+y^2-1) + max(0, 2-x) is least at (1, 0) (value 1).
+template <typename S>
+struct Infeasible {
+  using Scalar = S;
+  static constexpr int NX = 2, NE = 0, NI = 2;
+  void bounds(Eigen::Matrix<S, 2, 1>& l, Eigen::Matrix<S, 2, 1>& u) const {
+    l.setConstant(-std::numeric_limits<S>::infinity());
+    u.setConstant(std::numeric_limits<S>::infinity());
+  }
+  bool evaluate(const Eigen::Matrix<S, 2, 1>& x, fmp::NlpEvaluation<S, 2, 0, 2>& e) const {
+    e.f = (x(0) - S(3)) * (x(0) - S(3)) + x(1) * x(1);
+    e.grad << S(2) * (x(0) - S(3)), S(2) * x(1);
+    e.cI << S(1) - x(0) * x(0) - x(1) * x(1), x(0) - S(2);
+    e.JI << -S(2) * x(0), -S(2) * x(1), S(1), S(0);
+    return true;
+  }
+};
+
+// Evaluation goes non-finite away from the start.
+struct Broken {
+  using Scalar = double;
+  static constexpr int NX = 1, NE = 0, NI = 0;
+  void bounds(Eigen::Matrix<double, 1, 1>& l, Eigen::Matrix<double, 1, 1>& u) const {
+    l(0) = -1e9;
+    u(0) = 1e9;
+  }
+  bool evaluate(const Eigen::Matrix<double, 1, 1>& x, fmp::NlpEvaluation<double, 1, 0, 0>& e) const {
+    e.f = std::log(x(0));  // NaN for x < 0
+    e.grad(0) = 1 / x(0);
+    return true;
+  }
+};
+
+struct FakeClock {  // advances 10 us per call
+  mutable std::uint64_t t = 0;
+  std::uint64_t now_us() const { return t += 10; }
+};
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("SQP declares an infeasible NLP infeasible at the least-violation point",
+                   "[sqp][infeasible]", float, double) {
+  using P = Infeasible<TestType>;
+  using Solver = fmp::SqpSolver<P>;
+  static typename Solver::Workspace ws;
+  typename Solver::Result r;
+  Eigen::Matrix<TestType, 2, 1> x0(TestType(0.5), TestType(0.5));
+  const fmp::Status st = Solver::solve(P{}, fmp::SqpSettings<TestType>{}, x0, ws, r);
+  INFO("x " << r.x.transpose() << " viol " << r.max_violation << " its " << r.iterations);
+  CHECK(st == fmp::Status::infeasible);
+  CHECK(r.x(0) == Approx(1).margin(1e-3));
+  CHECK(r.x(1) == Approx(0).margin(1e-3));
+  CHECK(r.max_violation == Approx(1).margin(1e-3));
+  CHECK(r.elastic_iterations >= 1);
+}
+
+TEST_CASE("SQP iteration cap and time budget (fake clock)", "[sqp][limits]") {
+  using P = hs::Nlp<double, hs::HS100>;
+  using Solver = fmp::SqpSolver<P>;
+  static Solver::Workspace ws;
+  Solver::Result r;
+  fmp::SqpSettings<double> s;
+  s.max_iter = 2;
+  CHECK(Solver::solve(P{}, s, P::x0(), ws, r) == fmp::Status::iteration_limit);
+  CHECK(r.iterations == 2);
+  CHECK(r.status == fmp::Status::iteration_limit);
+  s = {};
+  s.time_budget_us = 35;  // start reading + 3 iterations of 10 us each
+  FakeClock clock;
+  CHECK(Solver::solve(P{}, s, P::x0(), ws, r, clock) == fmp::Status::time_limit);
+  CHECK(r.iterations == 3);
+  // Without a budget the same fake clock changes nothing.
+  s.time_budget_us = 0;
+  CHECK(Solver::solve(P{}, s, P::x0(), ws, r, clock) == fmp::Status::solved);
+}
+
+TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
+  using P = hs::Nlp<double, hs::HS71>;
+  using Solver = fmp::SqpSolver<P>;
+  static Solver::Workspace ws;
+  Solver::Result r;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto bad = [&](fmp::SqpSettings<double> s) {
+    CHECK(fmp::validate(s) == fmp::Status::bad_settings);
+    CHECK(Solver::solve(P{}, s, P::x0(), ws, r) == fmp::Status::bad_settings);
+  };
+  fmp::SqpSettings<double> s;
+  s.max_iter = 0; bad(s); s = {};
+  s.max_backtracks = 0; bad(s); s = {};
+  s.tol_opt = 0; bad(s); s = {};
+  s.tol_opt = nan; bad(s); s = {};
+  s.tol_feas = -1; bad(s); s = {};
+  s.penalty_init = 0; bad(s); s = {};
+  s.armijo = 0.5; bad(s); s = {};
+  s.armijo = 0; bad(s); s = {};
+  s.qp.max_iter = 0; bad(s); s = {};
+  Eigen::Matrix<double, 4, 1> x0 = P::x0();
+  x0(2) = nan;
+  CHECK(Solver::solve(P{}, s, x0, ws, r) == fmp::Status::bad_input);
+  Solver::Start st;
+  st.x = P::x0();
+  st.has_multipliers = true;
+  st.lambda_E(0) = std::numeric_limits<double>::infinity();
+  CHECK(Solver::solve(P{}, s, st, ws, r) == fmp::Status::bad_input);
+  // Non-finite evaluation at the start: numerical_failure.
+  using B = fmp::SqpSolver<Broken>;
+  static B::Workspace bws;
+  B::Result br;
+  Eigen::Matrix<double, 1, 1> xb(-1.0);
+  CHECK(B::solve(Broken{}, fmp::SqpSettings<double>{}, xb, bws, br) == fmp::Status::numerical_failure);
+  // From a valid start the line search backs off from the non-finite region (min at the
+  // lower bound is not reached: log decreases towards 0+, bounded by the box at -1e9 -> the
+  // iterate approaches 0 from above but never evaluates NaN as accepted).
+  xb(0) = 1.0;
+  const fmp::Status bst = B::solve(Broken{}, fmp::SqpSettings<double>{}, xb, bws, br);
+  CHECK(bst != fmp::Status::solved);
+  CHECK(std::isfinite(br.f));
+}
+
+TEST_CASE("SQP warm start with a shifted solution converges quickly", "[sqp][warm]") {
+  using P = hs::Nlp<double, hs::HS71>;
+  using Solver = fmp::SqpSolver<P>;
+  static Solver::Workspace ws;
+  Solver::Result r, w;
+  REQUIRE(Solver::solve(P{}, fmp::SqpSettings<double>{}, P::x0(), ws, r) == fmp::Status::solved);
+  auto start = Solver::Start::from(r);
+  CHECK(Solver::solve(P{}, fmp::SqpSettings<double>{}, start, ws, w) == fmp::Status::solved);
+  CHECK(w.iterations <= 2);
+  // Perturbed start (as a receding-horizon shift would give): still converges, fewer its.
+  start.x(1) += 0.01;
+  start.x(2) -= 0.01;
+  CHECK(Solver::solve(P{}, fmp::SqpSettings<double>{}, start, ws, w) == fmp::Status::solved);
+  CHECK(w.iterations < r.iterations);
+  CHECK(w.f == Approx(r.f).epsilon(1e-8));
+}
