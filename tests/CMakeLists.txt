@@ -24,7 +24,9 @@ function(fmp_add_test name)
   target_compile_definitions(${name} PRIVATE
     FMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   fmp_warnings(${name})
+  # catch_discover_tests flattens list arguments: escape the separators so every label survives.
   set(labels unit ${T_LABELS})
+  string(REPLACE ";" "\\;" labels "${labels}")
   catch_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
   set_property(GLOBAL APPEND PROPERTY FMP_TEST_TARGETS ${name})
 endfunction()

@@ -94,7 +94,8 @@ PipelineConfig preset(const std::string& name) {
   } else {
     throw std::invalid_argument("unknown configuration '" + name + "' (tiny, default, full)");
   }
-  c.return_map.output_weights = Eigen::Vector3d(0.25, 6.25, 0.25);
+  c.return_map.output_weights.resize(3);  // P's weighted error of spec §6
+  c.return_map.output_weights << 0.25, 6.25, 0.25;
   return c;
 }
 

@@ -54,7 +54,7 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
   # state; misses (the plant holds the previous action) <= 1 % of the steps.
   add_test(NAME hil_faults
     COMMAND ${hil_scn} 240 ${hil_bin} ${hil_out} faults_3k
-            "--max-miss-pct 1 --min-junk-fps 2000 --min-rejected 1 --max-fall-pct 2 --models ${hil_models}"
+            "--max-miss-pct 1 --min-junk-fps 2000 --min-rejected 1 --max-fall-pct 2 --min-logged-share 0.5 --models ${hil_models}"
             --junk 0.25 --junk-procs 3 --node "--horizon 4 --margin on --budget-us 20000 --missing-timeout-ms 30"
             -- --steps 3000 --seed 2 --goal-every 20 --timeout-ms 200
                --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-ms 5

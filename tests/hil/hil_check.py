@@ -16,6 +16,9 @@ ap.add_argument("--max-fall-pct", type=float, default=None)
 ap.add_argument("--min-junk-fps", type=float, default=None)
 ap.add_argument("--min-rejected", type=int, default=None)
 ap.add_argument("--models", default=None)
+# Share of the run's ApexState / PlannedAction frames the candump log must decode. candump in
+# the guest drops frames when junk traffic saturates it, so the faults run asks for less.
+ap.add_argument("--min-logged-share", type=float, default=0.85)
 a = ap.parse_args()
 p = os.path.join(a.out, a.name)
 fails = []
@@ -39,7 +42,8 @@ if a.max_miss_pct is not None and s["deadline_misses"] > a.max_miss_pct / 100.0 
     fails.append(f"deadline misses {s['deadline_misses']} > {a.max_miss_pct} % of {steps}")
 if s["status_frames"] < 0.9 * s["answered"]: fails.append("PlannerStatus missing for > 10 % of answers")
 if s["send_failures"]: fails.append(f"{s['send_failures']} plant send failures")
-if d["messages"]["ApexState"]["ok"] < 0.85 * steps or d["messages"]["PlannedAction"]["ok"] < 0.9 * steps:
+if d["messages"]["ApexState"]["ok"] < a.min_logged_share * steps or \
+        d["messages"]["PlannedAction"]["ok"] < a.min_logged_share * steps:
     fails.append("the candump log does not decode to the run's ApexState/PlannedAction frames")
 if a.min_junk_fps is not None:
     span = max(d["seconds"], 1e-9)
