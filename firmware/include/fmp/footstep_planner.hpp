@@ -21,6 +21,7 @@
 #include <limits>
 
 #include "fmp/clock.hpp"
+#include "fmp/margin_search.hpp"
 #include "fmp/mlp.hpp"
 #include "fmp/models/failure_margin.hpp"
 #include "fmp/models/return_map.hpp"
@@ -50,6 +51,11 @@ struct PlannerSettings {
   Scalar epsilon = Scalar(0.03);
   PlannerObjective objective = PlannerObjective::state;
   SqpSettings<Scalar> sqp = default_sqp();
+  // Pre-check (margin constraints only): when the largest first-step margin found by a grid
+  // search of the action box (fmp/margin_search.hpp) is below epsilon - precheck_slack, no
+  // a_0 can satisfy the first margin row and the task is declared infeasible at once.
+  // A negative value disables the pre-check.
+  Scalar precheck_slack = Scalar(0.02);
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
@@ -62,6 +68,7 @@ template <typename Scalar>
 Status validate(const PlannerSettings<Scalar>& s) {
   if (!std::isfinite(s.epsilon) || s.epsilon < Scalar(-1) || s.epsilon > Scalar(1)) return Status::bad_settings;
   if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
+  if (!(s.precheck_slack == s.precheck_slack)) return Status::bad_settings;  // NaN
   return validate(s.sqp);
 }
 
@@ -257,10 +264,26 @@ class FootstepPlanner {
       out.states.col(0) = s0.allFinite() ? s0 : Vec2::Zero();
       return out.status = Status::bad_input;
     }
+    // Receding horizon shifts the previous solution by one step; re-solving the same task
+    // (s0 nearer the previous s_0 than the previous s_1) keeps it unshifted.
+    bool shift = true;
+    if (warm) {
+      const Vec2 r = Vec2(Box::y_max - Box::y_min, Box::xd_max - Box::xd_min);
+      const Vec2 prev_s1 = Nlp::from_scaled(result_.x).template segment<2>(Nlp::state_index(1));
+      shift = (s0 - prev_s1).cwiseQuotient(r).squaredNorm() < (s0 - nlp_.s0).cwiseQuotient(r).squaredNorm();
+    }
     nlp_.s0 = s0;
     nlp_.goal = goal;
+    if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
+      Scalar best = Scalar(0);
+      const Vec2 a0 = first_step_search(s0, best);
+      if (best < nlp_.epsilon - settings_.precheck_slack) return declare_infeasible(s0, goal, a0, out, clock, t0);
+    }
     typename Solver::Start start;
-    if (warm) {
+    if (warm && !shift) {
+      start = Solver::Start::from(result_);
+      start.x = Nlp::to_scaled(with_goal(Nlp::from_scaled(start.x), goal));
+    } else if (warm) {
       start = Solver::Start::from(result_);
       // Shift by one step: block n+1 becomes block n; the last block is repeated.
       for (int n = 0; n + 1 < N; ++n) start.x.template segment<4>(4 * n) = result_.x.template segment<4>(4 * (n + 1));
@@ -278,6 +301,44 @@ class FootstepPlanner {
     out.status = st;
     out.solve_us = clock.now_us() - t0;
     return st;
+  }
+
+  // Largest first-step margin over the action box (grid 9 x 5, two 3 x 3 refinements: 61
+  // evaluations of M, forward only).
+  Vec2 first_step_search(const Vec2& s0, Scalar& best) const {
+    auto margin = [this](const Vec2& s, const Vec2& a) {
+      typename Mlp<Scalar, MModel>::Input in;
+      typename Mlp<Scalar, MModel>::Output m;
+      in << s(0), s(1), a(0), a(1);
+      if (nlp_.M.evaluate(in, m) != Status::solved) return -std::numeric_limits<Scalar>::infinity();
+      return m(0);
+    };
+    return max_margin_action_grid<Scalar, Box, 9, 5, 3>(margin, s0, &best);
+  }
+
+  // No first action satisfies the margin: the result is the cold-start guess with the
+  // largest-margin first action a0 (the least violation of the first margin row).
+  template <class Clock>
+  Status declare_infeasible(const Vec2& s0, const Vec2& goal, const Vec2& a0, PlanType& out, const Clock& clock,
+                            std::uint64_t t0) {
+    typename Nlp::Vec x = initial_guess(s0, goal);
+    x.template segment<2>(Nlp::action_index(0)) = a0;
+    result_ = typename Solver::Result{};
+    result_.status = Status::infeasible;
+    result_.x = Nlp::to_scaled(x);
+    workspace_.ev = decltype(workspace_.ev){};
+    Scalar viol = Scalar(0);
+    if (nlp_.evaluate(result_.x, workspace_.ev)) {
+      result_.f = workspace_.ev.f;
+      for (int i = 0; i < Nlp::NE; ++i) viol = std::max(viol, std::abs(workspace_.ev.cE(i)));
+      for (int i = 0; i < Nlp::NI; ++i) viol = std::max(viol, -workspace_.ev.cI(i));
+    }
+    result_.max_violation = viol;
+    has_previous_ = false;
+    fill(result_, out);
+    out.status = Status::infeasible;
+    out.solve_us = clock.now_us() - t0;
+    return Status::infeasible;
   }
 
   void fill(const typename Solver::Result& res, PlanType& out) const {

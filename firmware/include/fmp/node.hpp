@@ -62,6 +62,7 @@
 #include "fmp/can/can.hpp"
 #include "fmp/clock.hpp"
 #include "fmp/footstep_planner.hpp"
+#include "fmp/margin_search.hpp"
 #include "fmp/mlp.hpp"
 #include "fmp/status.hpp"
 
@@ -336,33 +337,8 @@ class PlannerNode {
 
   // The action of greatest learned margin for state s (bounded grid search + one refinement).
   Vec2 max_margin_action(const Vec2& s, Scalar* best_margin = nullptr) const {
-    const Scalar da = (Box::alpha_max - Box::alpha_min) / Scalar(kGridAlpha - 1);
-    const Scalar dd = (Box::dL_max - Box::dL_min) / Scalar(kGridDl - 1);
-    Vec2 best(Scalar(0), Scalar(0.034));
-    Scalar bm = -std::numeric_limits<Scalar>::infinity();
-    for (int i = 0; i < kGridAlpha; ++i)
-      for (int j = 0; j < kGridDl; ++j) {
-        const Vec2 a(Box::alpha_min + Scalar(i) * da, Box::dL_min + Scalar(j) * dd);
-        const Scalar m = margin(s, a);
-        if (m > bm) { bm = m; best = a; }
-      }
-    // Two refinements around the best point, at 1/4 then 1/16 of the grid spacing.
-    Scalar scale = Scalar(0.25);
-    for (int r = 0; r < 2; ++r, scale *= Scalar(0.25)) {
-      const Vec2 centre = best;
-      const int h = kRefine / 2;
-      for (int i = -h; i <= h; ++i)
-        for (int j = -h; j <= h; ++j) {
-          if (i == 0 && j == 0) continue;
-          Vec2 a(centre(0) + Scalar(i) * da * scale, centre(1) + Scalar(j) * dd * scale);
-          a(0) = clamp(a(0), Box::alpha_min, Box::alpha_max);
-          a(1) = clamp(a(1), Box::dL_min, Box::dL_max);
-          const Scalar m = margin(s, a);
-          if (m > bm) { bm = m; best = a; }
-        }
-    }
-    if (best_margin) *best_margin = bm;
-    return best;
+    return max_margin_action_grid<Scalar, Box, kGridAlpha, kGridDl, kRefine>(
+        [this](const Vec2& st, const Vec2& a) { return margin(st, a); }, s, best_margin);
   }
 
  private:

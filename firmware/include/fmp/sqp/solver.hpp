@@ -99,6 +99,8 @@ class SqpSolver {
     w.eqp_result.active.clear();
     int elastic_its = 0;
     bool warm_qp = false;
+    int elastic_run = 0;          // consecutive elastic iterations
+    Scalar run_viol = Scalar(0);  // l1 violation when the current elastic run started
     for (int it = 0;; ++it) {
       res.iterations = it;
       res.elastic_iterations = elastic_its;
@@ -118,6 +120,7 @@ class SqpSolver {
       // treat as inconsistent and go elastic.
       if (qs == Status::solved && Scalar(1.5) * qp_max_multiplier(w) > set.penalty_max) qs = Status::infeasible;
       if (qs == Status::solved) {
+        elastic_run = 0;
         w.d = w.qp_result.x;
         w.lE = -w.qp_result.y_eq;
         w.lI = (-w.qp_result.y_in).cwiseMax(Scalar(0));
@@ -127,6 +130,16 @@ class SqpSolver {
         // Elastic mode. First: can the linearised violation be reduced at all?
         elastic = true;
         ++elastic_its;
+        if (elastic_run == 0) run_viol = viol;
+        ++elastic_run;
+        // Stalled restoration: many elastic steps in a row that hardly reduce the violation.
+        if (set.stall_iters > 0 && elastic_run > set.stall_iters && viol > set.tol_feas &&
+            viol >= (Scalar(1) - set.stall_reduction) * run_viol)
+          return finish(w, res, Status::infeasible, it, elastic_its);
+        if (elastic_run > set.stall_iters) {  // slide the window
+          elastic_run = 1;
+          run_viol = viol;
+        }
         qs = solve_elastic(w, set, Scalar(1), false);
         if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
         const Scalar best_reduction = viol - slack_sum(w);
@@ -189,7 +202,12 @@ class SqpSolver {
         // restart the Hessian approximation; twice in a row is a failure.
         if (violation_inf(w, w.ev) <= set.tol_feas && converged(w, set, res))
           return finish(w, res, Status::solved, it + 1, elastic_its);
-        if (w.B.isIdentity()) return finish(w, res, Status::numerical_failure, it + 1, elastic_its);
+        if (w.B.isIdentity()) {
+          // Not even the violation can be decreased along the restoration step: a local
+          // least-violation point (declared infeasible); otherwise a numerical failure.
+          const bool stuck = elastic && violation_inf(w, w.ev) > set.tol_feas;
+          return finish(w, res, stuck ? Status::infeasible : Status::numerical_failure, it + 1, elastic_its);
+        }
         w.B.setIdentity();
         scale_first = true;
         continue;

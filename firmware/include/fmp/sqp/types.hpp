@@ -49,12 +49,19 @@ struct SqpSettings {
   Scalar penalty_max = Scalar(1) / std::sqrt(eps());
   Scalar armijo = Scalar(1e-4);      // sufficient decrease factor, in (0, 0.5)
   int max_backtracks = 40;           // line search halvings
+  // Stall test of elastic mode: after stall_iters consecutive elastic iterations whose l1
+  // violation fell by less than the fraction stall_reduction in total, the point is taken as
+  // a (local) least-violation point and the problem is declared Status::infeasible.
+  // stall_iters = 0 disables the test.
+  int stall_iters = 6;
+  Scalar stall_reduction = Scalar(0.02);
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
 };
 
 template <typename Scalar>
 Status validate(const SqpSettings<Scalar>& s) {
-  if (s.max_iter < 1 || s.max_backtracks < 1) return Status::bad_settings;
+  if (s.max_iter < 1 || s.max_backtracks < 1 || s.stall_iters < 0) return Status::bad_settings;
+  if (!(s.stall_reduction >= Scalar(0) && s.stall_reduction < Scalar(1))) return Status::bad_settings;
   if (!qp_finite_positive(s.tol_opt) || !qp_finite_positive(s.tol_feas)) return Status::bad_settings;
   if (!qp_finite_positive(s.penalty_init) || !qp_finite_positive(s.penalty_max) ||
       s.penalty_init > s.penalty_max)

@@ -1,0 +1,102 @@
+// Whole footstep-planner solves (cold start) for N = 3 and N = 4, margin constraints on and
+// off, state objective, epsilon 0.005, double and float, on a fixed seeded set of 200 random
+// tasks (s0 and goal uniform in the state box; about a quarter have no valid first step and
+// are declared infeasible). Each benchmark iteration is one solve; the task set is cycled.
+// The sizeof of the planners is printed first. Medians:
+//   bench_planner --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Per-solve median / p99 over the task set are reported as counters (median_us, p99_us).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "fmp/footstep_planner.hpp"
+
+namespace {
+
+constexpr int kTasks = 200;
+
+struct Task {
+  double y0, xd0, yg, xdg;
+};
+
+const std::vector<Task>& tasks() {
+  static const std::vector<Task> t = [] {
+    std::vector<Task> v;
+    std::mt19937_64 rng(20240601);
+    std::uniform_real_distribution<double> Y(0.8, 1.2), X(-1.0, 1.0);
+    for (int k = 0; k < kTasks; ++k) {
+      Task q{};
+      q.y0 = Y(rng);
+      q.xd0 = X(rng);
+      q.yg = Y(rng);
+      q.xdg = X(rng);
+      v.push_back(q);
+    }
+    return v;
+  }();
+  return t;
+}
+
+template <typename S, int N>
+void BM_plan(benchmark::State& state) {
+  static fmp::FootstepPlanner<S, N> planner;  // static: large object
+  fmp::PlannerSettings<S> s;
+  s.margin_constraints = state.range(0) != 0;
+  s.objective = fmp::PlannerObjective::state;
+  s.epsilon = S(0.005);
+  if (planner.setup(s) != fmp::Status::solved) {
+    state.SkipWithError("setup failed");
+    return;
+  }
+  using V = Eigen::Matrix<S, 2, 1>;
+  fmp::Plan<S, N> out;
+  const auto& T = tasks();
+  std::vector<double> times;
+  times.reserve(4096);
+  std::size_t k = 0;
+  long solved = 0, infeasible = 0, other = 0;
+  for (auto _ : state) {
+    const Task& q = T[k++ % T.size()];
+    const auto t0 = std::chrono::steady_clock::now();
+    const fmp::Status st = planner.plan(V(S(q.y0), S(q.xd0)), V(S(q.yg), S(q.xdg)), out);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(out);
+    if (times.size() < 100000) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (st == fmp::Status::solved) ++solved;
+    else if (st == fmp::Status::infeasible) ++infeasible;
+    else ++other;
+  }
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    state.counters["median_us"] = times[times.size() / 2];
+    state.counters["p99_us"] = times[std::min(times.size() - 1, times.size() * 99 / 100)];
+  }
+  const double n = double(solved + infeasible + other);
+  if (n > 0) {
+    state.counters["solved_pct"] = 100.0 * double(solved) / n;
+    state.counters["infeasible_pct"] = 100.0 * double(infeasible) / n;
+    state.counters["other_pct"] = 100.0 * double(other) / n;
+  }
+}
+
+BENCHMARK_TEMPLATE(BM_plan, double, 3)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_plan, double, 4)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_plan, float, 3)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_plan, float, 4)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::printf("sizeof FootstepPlanner<double,3> = %zu, <double,4> = %zu, <float,3> = %zu, <float,4> = %zu bytes\n",
+              sizeof(fmp::FootstepPlanner<double, 3>), sizeof(fmp::FootstepPlanner<double, 4>),
+              sizeof(fmp::FootstepPlanner<float, 3>), sizeof(fmp::FootstepPlanner<float, 4>));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
