@@ -24,7 +24,9 @@ sed -n '1,200p' "$OUT/models/report.md" | grep -E "^(Data|Weighted|Chosen|\| )" 
 
 if [ -x "$BIN/evaluate" ]; then
   echo "== 3. planning evaluation (Table I)"
-  "$BIN/evaluate" --out "$OUT/eval" ${EVAL_ARGS:-}
+  # SQP on 1000 tasks (seconds) and, side by side, Ipopt on the first 100 (minutes).
+  "$BIN/evaluate" --out "$OUT/eval" ${EVAL_ARGS:---tasks 1000}
+  "$BIN/evaluate" --out "$OUT/eval-vs-ipopt" --solver both --tasks 100 --ipopt-max-cpu 1 --plot off || true
 fi
 if [ -x scripts/hil-demo.sh ]; then
   echo "== 4. hardware-in-the-loop demonstration over SocketCAN"

@@ -47,8 +47,10 @@ enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
 template <typename Scalar>
 struct PlannerSettings {
   bool margin_constraints = true;
-  // M >= epsilon; the default is the threshold the model report chose (precision >= 99 %).
-  Scalar epsilon = Scalar(0.03);
+  // M >= epsilon. The model report's threshold for 99 % precision on uniform samples is 0.005,
+  // but plans sit on the margin's edge: on 200 random N = 4 tasks, 0.005 gave 4-4.5 % invalid
+  // plans, 0.015 none at the same valid share, 0.03 none with 7-8 points fewer valid plans.
+  Scalar epsilon = Scalar(0.015);
   PlannerObjective objective = PlannerObjective::state;
   SqpSettings<Scalar> sqp = default_sqp();
   // Pre-check (margin constraints only): when the largest first-step margin found by a grid
@@ -60,6 +62,13 @@ struct PlannerSettings {
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
     s.max_iter = 100;
+    // In float the networks' rounding noise keeps the scaled stationarity near sqrt(eps)
+    // (3.5e-4); asking for exactly that stalls the line search on some targets (seen on
+    // the Cortex-M7), so float asks for 1e-3. Double keeps the SQP's default.
+    if (sizeof(Scalar) < sizeof(double)) {
+      s.tol_opt = Scalar(1e-3);
+      s.max_iter = 200;
+    }
     return s;
   }
 };

@@ -1,0 +1,1 @@
+fmp_add_tool(evaluate SOURCES evaluate.cpp LIBS fmp::eval)

@@ -1,0 +1,93 @@
+// evaluate: the planning evaluation of spec §7 (paper Table I) with the true simulator as judge.
+//   evaluate [--tasks T] [--seed S] [--solver sqp|ipopt|both] [--epsilon E] [--threads K]
+//            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--quiet]
+// Writes DIR/table1.md, DIR/tasks.csv, DIR/summary.json and DIR/fig5.png; prints the tables and
+// per-cell solve times (mean, median, 99th percentile).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli/args.hpp"
+#include "eval/report.hpp"
+#include "eval/run.hpp"
+
+using namespace fmp;
+
+int main(int argc, char** argv) {
+  try {
+    host::Args args(argc, argv, 1,
+                    {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level"},
+                    {"help", "quiet"});
+    if (args.has("help")) {
+      std::cout << "usage: evaluate [--tasks T (1000)] [--seed S (1)] [--solver sqp|ipopt|both (sqp)]\n"
+                   "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
+                   "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--quiet]\n";
+      return 0;
+    }
+    eval::EvalConfig cfg;
+    cfg.tasks = static_cast<std::size_t>(args.integer("tasks", 1000, 1, 10000000));
+    cfg.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 0x7fffffffffffffffL));
+    cfg.epsilon = args.number("epsilon", cfg.epsilon);
+    if (!(cfg.epsilon >= -1 && cfg.epsilon <= 1)) throw std::runtime_error("--epsilon must be within [-1, 1]");
+    cfg.threads = static_cast<unsigned>(args.integer("threads", 2, 0, 256));
+    cfg.ipopt.max_cpu_time = args.number("ipopt-max-cpu", 0);
+    cfg.ipopt.print_level = static_cast<int>(args.integer("ipopt-print-level", 0, 0, 12));
+    const std::string solver = args.str("solver", "sqp");
+    if (solver == "sqp")
+      cfg.solvers = {eval::SolverKind::sqp};
+    else if (solver == "ipopt")
+      cfg.solvers = {eval::SolverKind::ipopt};
+    else if (solver == "both")
+      cfg.solvers = {eval::SolverKind::sqp, eval::SolverKind::ipopt};
+    else
+      throw std::runtime_error("--solver must be 'sqp', 'ipopt' or 'both'");
+    for (auto s : cfg.solvers)
+      if (s == eval::SolverKind::ipopt && !eval::ipopt_available())
+        throw std::runtime_error("this build has no Ipopt (FMP_WITH_IPOPT=OFF or Ipopt not found); use --solver sqp");
+    const std::string plot = args.str("plot", "on");
+    if (plot != "on" && plot != "off") throw std::runtime_error("--plot must be 'on' or 'off'");
+    const bool quiet = args.has("quiet");
+    const std::string out = args.str("out", "eval");
+    std::filesystem::create_directories(out);
+
+    if (!quiet) {
+      std::cerr << "evaluate: " << cfg.tasks << " tasks x " << cfg.cells.size() << " cells, solver " << solver
+                << ", epsilon " << cfg.epsilon << ", " << cfg.threads << " threads\n";
+      const std::size_t step = cfg.tasks >= 10 ? cfg.tasks / 10 : 1;
+      cfg.progress = [step, total = cfg.tasks](std::size_t done) {
+        if (done % step == 0 || done == total) std::cerr << "  " << done << "/" << total << " tasks\n";
+      };
+    }
+    const eval::EvalRun run = eval::run_evaluation(cfg);
+
+    const std::string tables = eval::tables_markdown(run);
+    {
+      std::ofstream f(out + "/table1.md");
+      if (!f) throw std::runtime_error("cannot write " + out + "/table1.md");
+      f << tables;
+    }
+    eval::write_tasks_csv(run, out + "/tasks.csv");
+    eval::write_summary_json(run, out + "/summary.json");
+    std::cout << tables << "\n" << eval::timing_text(run);
+    std::cout << "wall time " << run.wall_seconds << " s\n";
+
+    if (plot == "on") {
+      int mc = -1, pc = -1;
+      const int task = eval::find_fig5_task(run, 0, 3, mc, pc);
+      if (task < 0) {
+        std::cout << "fig5: no task with a valid margin plan and an invalid no-margin plan (N = 3)\n";
+      } else {
+        const std::string err = eval::write_fig5(run, 0, task, mc, pc, out);
+        if (err.empty())
+          std::cout << "fig5: task " << run.tasks[std::size_t(task)].id << " -> " << out << "/fig5.png\n";
+        else
+          std::cerr << "evaluate: fig5: " << err << '\n';
+      }
+    }
+    std::cout << "results in " << out << "/ (table1.md, tasks.csv, summary.json)\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate: " << e.what() << '\n';
+    return 64;
+  }
+}

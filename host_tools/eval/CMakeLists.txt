@@ -1,0 +1,27 @@
+# The planning evaluation (spec §7, paper Table I) and the host-only Ipopt reference solver.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(fmp_eval eval.cpp run.cpp report.cpp ipopt_planner.cpp)
+add_library(fmp::eval ALIAS fmp_eval)
+target_include_directories(fmp_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(fmp_eval PUBLIC fmp::planning fmp::sim fmp::common PRIVATE nlohmann_json::nlohmann_json)
+fmp_warnings(fmp_eval)
+
+# Ipopt (Debian's coinor-libipopt-dev, pkg-config "ipopt"): only with FMP_WITH_IPOPT, only here.
+set(FMP_EVAL_HAVE_IPOPT OFF)
+if(FMP_WITH_IPOPT)
+  find_package(PkgConfig QUIET)
+  if(PKG_CONFIG_FOUND)
+    pkg_check_modules(FMP_IPOPT QUIET IMPORTED_TARGET ipopt)
+  endif()
+  if(FMP_IPOPT_FOUND)
+    set(FMP_EVAL_HAVE_IPOPT ON)
+    target_link_libraries(fmp_eval PRIVATE PkgConfig::FMP_IPOPT)
+    # PUBLIC: the evaluate tool and the tests see whether the reference exists.
+    target_compile_definitions(fmp_eval PUBLIC FMP_HAVE_IPOPT=1)
+    message(STATUS "fmp: evaluation with the Ipopt reference (Ipopt ${FMP_IPOPT_VERSION})")
+  else()
+    message(STATUS "fmp: Ipopt not found (pkg-config ipopt): evaluation without the Ipopt reference")
+  endif()
+else()
+  message(STATUS "fmp: FMP_WITH_IPOPT is OFF: evaluation without the Ipopt reference")
+endif()

@@ -1,0 +1,303 @@
+#include "eval/eval.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "common/csv.hpp"
+
+namespace fmp::eval {
+
+namespace {
+std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+// Uniform in [0, 1) with 53 random bits (no implementation-defined std distributions).
+double unit(std::uint64_t& state) { return double(splitmix64(state) >> 11) * 0x1.0p-53; }
+double uniform(std::uint64_t& state, double lo, double hi) { return lo + (hi - lo) * unit(state); }
+}  // namespace
+
+Task draw_task(std::uint64_t seed, int id) {
+  std::uint64_t st = seed * 0xD1B54A32D192ED03ull + std::uint64_t(id) * 0x9E3779B97F4A7C15ull + 0x8CB92BA72F3D8DD7ull;
+  splitmix64(st);
+  using B = sim::Box;
+  Task t;
+  t.id = id;
+  t.y0 = uniform(st, B::y_min, B::y_max);
+  t.xd0 = uniform(st, B::xd_min, B::xd_max);
+  t.yg = uniform(st, B::y_min, B::y_max);
+  t.xdg = uniform(st, B::xd_min, B::xd_max);
+  return t;
+}
+
+std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed) {
+  std::vector<Task> v(count);
+  for (std::size_t i = 0; i < count; ++i) v[i] = draw_task(seed, int(i));
+  return v;
+}
+
+const char* to_string(SolverKind s) { return s == SolverKind::sqp ? "sqp" : "ipopt"; }
+
+std::vector<Cell> table1_cells() {
+  std::vector<Cell> cells;
+  for (int n : {3, 4})
+    for (PlannerObjective o : {PlannerObjective::state, PlannerObjective::none})
+      for (bool m : {true, false}) cells.push_back({n, o, m});
+  return cells;
+}
+
+std::string cell_name(const Cell& c) {
+  return "N" + std::to_string(c.horizon) + (c.objective == PlannerObjective::state ? "/state" : "/none") +
+         (c.margin ? "/margin" : "/no-margin");
+}
+
+std::string cell_row_name(const Cell& c) {
+  return std::to_string(c.horizon) + " steps, " +
+         (c.objective == PlannerObjective::state ? "state objective" : "no objective");
+}
+
+PlannerSettings<double> cell_settings(const Cell& c, double epsilon) {
+  PlannerSettings<double> s;
+  s.margin_constraints = c.margin;
+  s.epsilon = epsilon;
+  s.objective = c.objective;
+  return s;
+}
+
+PaperEntry paper_entry(const Cell& c) {
+  const bool st = c.objective == PlannerObjective::state;
+  if (c.horizon == 3) {
+    if (st) return c.margin ? PaperEntry{25.4, 27.6, 47.0, 0.29} : PaperEntry{1.1, 56.5, 42.4, 0.18};
+    return c.margin ? PaperEntry{29.0, 13.0, 57.6, 0.14} : PaperEntry{0.5, 60.0, 39.5, 0.072};
+  }
+  if (st) return c.margin ? PaperEntry{29.4, 27.8, 42.8, 1.29} : PaperEntry{10.5, 51.9, 37.6, 0.98};
+  return c.margin ? PaperEntry{22.6, 11.9, 65.5, 0.16} : PaperEntry{0.4, 56.1, 43.5, 0.079};
+}
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::infeasible: return "infeasible";
+    case Outcome::invalid: return "invalid";
+    case Outcome::valid: return "valid";
+  }
+  return "unknown";
+}
+
+double goal_norm(double dy, double dxd) { return std::sqrt(6.25 * dy * dy + 0.25 * dxd * dxd); }
+
+Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg, const sim::Params& params) {
+  Judgement j;
+  const int N = plan.horizon;
+  const bool shaped = N >= 1 && int(plan.y.size()) == N + 1 && int(plan.xd.size()) == N + 1 &&
+                      int(plan.alpha.size()) == N && int(plan.dL.size()) == N;
+  if (!shaped) {
+    j.outcome = Outcome::infeasible;
+    j.pair_fail_step = 0;
+    j.pair_fail_status = sim::StepStatus::bad_input;
+    j.replay_fail_step = 0;
+    j.replay_fail_status = sim::StepStatus::bad_input;
+    return j;
+  }
+  // Every planned pair (s_n, a_n), n = 0..N-1, in the true simulator.
+  for (int n = 0; n < N; ++n) {
+    const sim::StepResult r = sim::step(params, plan.y[n], plan.xd[n], plan.alpha[n], plan.dL[n]);
+    if (r.status != sim::StepStatus::valid) {
+      j.pair_fail_step = n;
+      j.pair_fail_status = r.status;
+      break;
+    }
+  }
+  // Open-loop replay from s_0.
+  double y = plan.y[0], xd = plan.xd[0];
+  j.replay_ok = true;
+  for (int n = 0; n < N; ++n) {
+    const sim::StepResult r = sim::step(params, y, xd, plan.alpha[n], plan.dL[n]);
+    if (r.status != sim::StepStatus::valid) {
+      j.replay_ok = false;
+      j.replay_fail_step = n;
+      j.replay_fail_status = r.status;
+      break;
+    }
+    y = r.y1;
+    xd = r.xd1;
+  }
+  if (j.replay_ok) {
+    j.replay_y = y;
+    j.replay_xd = xd;
+  }
+  if (!solved)
+    j.outcome = Outcome::infeasible;
+  else
+    j.outcome = j.pair_fail_step < 0 ? Outcome::valid : Outcome::invalid;
+  if (j.outcome == Outcome::valid && j.replay_ok) j.goal_error = goal_norm(y - yg, xd - xdg);
+  return j;
+}
+
+void parallel_tasks(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn) {
+  threads = host::resolve_threads(threads);
+  if (threads > n) threads = unsigned(n);
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const std::size_t lo = std::size_t(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  const double f = pos - double(lo);
+  return v[lo] * (1 - f) + v[hi] * f;
+}
+
+CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results) {
+  CellStats st;
+  st.cell = c;
+  st.solver = s;
+  std::vector<double> ms, iters, gerr;
+  for (const Result* r : results) {
+    ++st.tasks;
+    switch (r->judgement.outcome) {
+      case Outcome::infeasible: ++st.infeasible; break;
+      case Outcome::invalid: ++st.invalid; break;
+      case Outcome::valid: ++st.valid; break;
+    }
+    if (r->judgement.outcome == Outcome::valid && !r->judgement.replay_ok) ++st.valid_replay_failed;
+    if (r->plan.status == Status::iteration_limit) ++st.iteration_limit;
+    ms.push_back(r->solve_us * 1e-3);
+    iters.push_back(double(r->plan.iterations));
+    if (std::isfinite(r->judgement.goal_error)) gerr.push_back(r->judgement.goal_error);
+  }
+  double sum = 0;
+  for (double m : ms) sum += m;
+  st.mean_ms = ms.empty() ? 0 : sum / double(ms.size());
+  st.median_ms = quantile(ms, 0.5);
+  st.p99_ms = quantile(ms, 0.99);
+  st.median_iterations = quantile(iters, 0.5);
+  st.median_goal_error = quantile(gerr, 0.5);
+  return st;
+}
+
+void percent_tenths(int a, int b, int c, int out[3]) {
+  const int in[3] = {a, b, c};
+  const long total = long(a) + b + c;
+  if (total <= 0) {
+    out[0] = out[1] = out[2] = 0;
+    return;
+  }
+  long rem[3];
+  int sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const long num = long(in[i]) * 1000;
+    out[i] = int(num / total);
+    rem[i] = num % total;
+    sum += out[i];
+  }
+  while (sum < 1000) {  // hand the missing tenths to the largest remainders (first on ties)
+    int best = 0;
+    for (int i = 1; i < 3; ++i)
+      if (rem[i] > rem[best]) best = i;
+    ++out[best];
+    rem[best] = -1;
+    ++sum;
+  }
+}
+
+std::string tenths_text(int tenths) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d.%d", tenths / 10, tenths % 10);
+  return buf;
+}
+
+namespace {
+std::string seconds_text(double ms) {
+  char buf[32];
+  if (ms >= 100)
+    std::snprintf(buf, sizeof buf, "%.2f", ms * 1e-3);
+  else
+    std::snprintf(buf, sizeof buf, "%.4f", ms * 1e-3);
+  return buf;
+}
+std::string paper_pct(double v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  return buf;
+}
+std::string paper_s(double v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+}  // namespace
+
+std::string table1_markdown(const std::vector<CellStats>& stats, const std::string& title) {
+  auto find = [&](int n, PlannerObjective o, bool m) -> const CellStats* {
+    for (const auto& s : stats)
+      if (s.cell.horizon == n && s.cell.objective == o && s.cell.margin == m) return &s;
+    return nullptr;
+  };
+  std::ostringstream os;
+  os << "### " << title << "\n\n";
+  os << "Each entry: declared infeasible / invalid solution / valid solution (%), mean solve time (s); "
+        "the paper's numbers in brackets.\n\n";
+  os << "| horizon, objective | margin: infeasible / invalid / valid % | mean s | paper (margin) "
+        "| no margin: infeasible / invalid / valid % | mean s | paper (no margin) |\n";
+  os << "|---|---|---|---|---|---|---|\n";
+  for (int n : {3, 4})
+    for (PlannerObjective o : {PlannerObjective::state, PlannerObjective::none}) {
+      os << "| " << cell_row_name({n, o, true}) << " ";
+      for (bool m : {true, false}) {
+        const CellStats* s = find(n, o, m);
+        const PaperEntry p = paper_entry({n, o, m});
+        if (s && s->tasks > 0) {
+          int t[3];
+          percent_tenths(s->infeasible, s->invalid, s->valid, t);
+          os << "| " << tenths_text(t[0]) << " / " << tenths_text(t[1]) << " / " << tenths_text(t[2]) << " | "
+             << seconds_text(s->mean_ms) << " ";
+        } else {
+          os << "| - | - ";
+        }
+        os << "| [" << paper_pct(p.infeasible) << " / " << paper_pct(p.invalid) << " / " << paper_pct(p.valid)
+           << ", " << paper_s(p.mean_s) << " s] ";
+      }
+      os << "|\n";
+    }
+  // Details beyond the paper's columns.
+  os << "\nDetails per cell (times in ms; replay = open-loop replay of a_0..a_{N-1} from s_0 in the "
+        "simulator; goal error = H-norm of replayed s_N - goal over valid plans whose replay succeeds):\n\n";
+  os << "| cell | tasks | infeasible | of which iteration limit | invalid | valid | valid but replay fails "
+        "| mean ms | median ms | p99 ms | median iterations | median goal error |\n";
+  os << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (int n : {3, 4})
+    for (PlannerObjective o : {PlannerObjective::state, PlannerObjective::none})
+      for (bool m : {true, false}) {
+        const CellStats* s = find(n, o, m);
+        if (!s) continue;
+        char buf[512];
+        std::snprintf(buf, sizeof buf, "| %s | %d | %d | %d | %d | %d | %d | %.3f | %.3f | %.3f | %.0f | %.4f |\n",
+                      cell_name(s->cell).c_str(), s->tasks, s->infeasible, s->iteration_limit, s->invalid, s->valid,
+                      s->valid_replay_failed, s->mean_ms, s->median_ms, s->p99_ms, s->median_iterations,
+                      s->median_goal_error);
+        os << buf;
+      }
+  return os.str();
+}
+
+}  // namespace fmp::eval

@@ -1,0 +1,120 @@
+// The planning evaluation of spec §7 (paper §V-B, Table I): random tasks, the eight planner
+// variants, the true-simulator judge, per-cell statistics and the Table I writer.
+//
+//   tasks     s_0 and s_goal uniform in the state box; task i depends only on (seed, i), so
+//             the draw is deterministic and independent of the task count and thread count
+//   cells     N = 3, 4  x  state objective / none  x  margin / no margin (Table I's columns)
+//   judge     declared infeasible (solver status != solved), invalid solution (a planned pair
+//             (s_n, a_n) fails in the simulator), valid solution; plus the stricter open-loop
+//             replay of a_0..a_{N-1} from s_0 and, when it succeeds, the goal error it reaches
+//             in the H-norm sqrt(d' H d), H = diag(6.25, 0.25) (the objective's weights)
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "fmp/footstep_planner.hpp"
+#include "planning/planning.hpp"
+#include "sim/aslip.hpp"
+
+namespace fmp::eval {
+
+struct Task {
+  int id = 0;
+  double y0 = 0, xd0 = 0, yg = 0, xdg = 0;
+};
+
+// Task i of `seed`: its own splitmix64 stream, so the draw is reproducible and does not depend
+// on `count` or on the thread count.
+Task draw_task(std::uint64_t seed, int id);
+std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed);
+
+enum class SolverKind : std::uint8_t { sqp = 0, ipopt = 1 };
+const char* to_string(SolverKind s);
+
+struct Cell {
+  int horizon = 3;
+  PlannerObjective objective = PlannerObjective::state;
+  bool margin = true;
+};
+// Table I's eight cells, in the paper's order: N = 3 then 4; state objective then none;
+// margin then no margin.
+std::vector<Cell> table1_cells();
+std::string cell_name(const Cell& c);          // "N3/state/margin"
+std::string cell_row_name(const Cell& c);      // "3 steps, state objective"
+PlannerSettings<double> cell_settings(const Cell& c, double epsilon);
+
+// The paper's Table I entry for a cell (percentages and mean seconds).
+struct PaperEntry {
+  double infeasible, invalid, valid, mean_s;
+};
+PaperEntry paper_entry(const Cell& c);
+
+enum class Outcome : std::uint8_t { infeasible = 0, invalid = 1, valid = 2 };
+const char* to_string(Outcome o);
+
+struct Judgement {
+  Outcome outcome = Outcome::infeasible;
+  // Pairwise check of the planned (s_n, a_n): the first failing pair (any plan, also declared
+  // infeasible ones, for diagnostics); -1 if every pair is valid.
+  int pair_fail_step = -1;
+  sim::StepStatus pair_fail_status = sim::StepStatus::valid;
+  // Open-loop replay of a_0..a_{N-1} from s_0 in the simulator.
+  bool replay_ok = false;
+  int replay_fail_step = -1;
+  sim::StepStatus replay_fail_status = sim::StepStatus::valid;
+  double replay_y = std::numeric_limits<double>::quiet_NaN();   // s_N reached by the replay
+  double replay_xd = std::numeric_limits<double>::quiet_NaN();
+  // H-norm of (replayed s_N - goal); NaN unless the replay succeeded.
+  double goal_error = std::numeric_limits<double>::quiet_NaN();
+};
+
+// H-norm sqrt(6.25 dy^2 + 0.25 dxd^2).
+double goal_norm(double dy, double dxd);
+
+// Judges a plan with the true simulator. `solved` is whether the solver reported success.
+Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg,
+                const sim::Params& params = {});
+
+// One solve of one task in one cell by one solver.
+struct Result {
+  host::PlanRecord plan;
+  std::string solver_status;  // the solver's own status name
+  Judgement judgement;
+  double solve_us = 0;
+};
+
+// Runs fn(i) for i in [0, n) on `threads` workers taking one index at a time (results go in
+// per-index slots, so the outcome does not depend on the thread count).
+void parallel_tasks(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn);
+
+// Statistics of one cell for one solver.
+struct CellStats {
+  Cell cell;
+  SolverKind solver = SolverKind::sqp;
+  int tasks = 0;
+  int infeasible = 0, invalid = 0, valid = 0;
+  int valid_replay_failed = 0;   // valid plans whose open-loop replay fails
+  int iteration_limit = 0;       // declared infeasible because the iteration cap was hit
+  double mean_ms = 0, median_ms = 0, p99_ms = 0;
+  double median_iterations = 0;
+  double median_goal_error = std::numeric_limits<double>::quiet_NaN();  // valid, replay ok
+};
+CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results);
+
+// Percentages of (a, b, c) out of a + b + c in tenths of a percent, rounded by largest
+// remainder so that they add up to exactly 1000 (100.0 %).
+void percent_tenths(int a, int b, int c, int out[3]);
+std::string tenths_text(int tenths);  // 254 -> "25.4"
+
+// Table I in the paper's layout: rows horizon x objective, columns margin / no margin, each
+// infeasible / invalid / valid % and mean solve time, with the paper's numbers beside.
+// `stats` holds the eight cells of one solver (any order).
+std::string table1_markdown(const std::vector<CellStats>& stats, const std::string& title);
+
+// Quantile (linear interpolation) of a copy of `v`; NaN if empty.
+double quantile(std::vector<double> v, double q);
+
+}  // namespace fmp::eval

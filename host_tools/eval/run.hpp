@@ -1,0 +1,56 @@
+// Runs the evaluation: every task in every cell with the chosen solvers, judged by the
+// simulator. Parallel over tasks; every result lands in its own slot, so everything but the
+// timings is independent of the thread count.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "eval/eval.hpp"
+#include "eval/ipopt_planner.hpp"
+
+namespace fmp::eval {
+
+struct EvalConfig {
+  std::size_t tasks = 1000;
+  std::uint64_t seed = 1;
+  double epsilon = PlannerSettings<double>{}.epsilon;
+  std::vector<SolverKind> solvers{SolverKind::sqp};
+  unsigned threads = 2;
+  IpoptOptions ipopt{};
+  std::vector<Cell> cells = table1_cells();
+  sim::Params sim{};
+  // Called (from a worker, serialised) after each finished task with the count done so far.
+  std::function<void(std::size_t)> progress;
+};
+
+// Solves one task in one cell with one solver and judges the plan.
+Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
+                       const sim::Params& sim = {});
+
+struct EvalRun {
+  EvalConfig config;
+  std::vector<Task> tasks;
+  std::vector<Result> results;  // [(task * cells + cell) * solvers + solver]
+  double wall_seconds = 0;
+
+  std::size_t index(std::size_t task, std::size_t cell, std::size_t solver) const {
+    return (task * config.cells.size() + cell) * config.solvers.size() + solver;
+  }
+  const Result& at(std::size_t task, std::size_t cell, std::size_t solver) const {
+    return results[index(task, cell, solver)];
+  }
+  // Position of a solver / cell in the config, or -1.
+  int solver_slot(SolverKind s) const;
+  int cell_slot(const Cell& c) const;
+  // Statistics of every cell for one solver slot.
+  std::vector<CellStats> stats(std::size_t solver) const;
+};
+
+// Runs the evaluation on tasks drawn from (config.tasks, config.seed).
+EvalRun run_evaluation(const EvalConfig& config);
+// Runs it on given tasks.
+EvalRun run_evaluation(const EvalConfig& config, const std::vector<Task>& tasks);
+
+}  // namespace fmp::eval

@@ -1,0 +1,1 @@
+fmp_add_test(test_eval SOURCES test_eval.cpp LIBS fmp::eval LABELS eval)

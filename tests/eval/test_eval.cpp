@@ -1,0 +1,261 @@
+// The planning evaluation (host_tools/eval): the simulator judge on hand-made plans, the task
+// draw, the table writer, the process/thread independence of a run, and the Ipopt reference on
+// a simple task (when this build has Ipopt).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+#include <regex>
+#include <string>
+
+#include "eval/eval.hpp"
+#include "eval/ipopt_planner.hpp"
+#include "eval/run.hpp"
+
+using namespace fmp;
+using namespace fmp::eval;
+
+namespace {
+host::PlanRecord make_plan(std::vector<double> y, std::vector<double> xd, std::vector<double> alpha,
+                           std::vector<double> dL) {
+  host::PlanRecord p;
+  p.status = Status::solved;
+  p.horizon = int(alpha.size());
+  p.y = std::move(y);
+  p.xd = std::move(xd);
+  p.alpha = std::move(alpha);
+  p.dL = std::move(dL);
+  return p;
+}
+// Running fixed point of spec §5: (1.05, 0.5) held by alpha ~ 0.1890, dL ~ 0.0335.
+constexpr double kA = 0.18898, kL = 0.03350;
+}  // namespace
+
+TEST_CASE("judge: a plan at the running fixed point is valid and replays to its goal", "[eval][judge]") {
+  const auto p = make_plan({1.05, 1.05, 1.05, 1.05}, {0.5, 0.5, 0.5, 0.5}, {kA, kA, kA}, {kL, kL, kL});
+  const Judgement j = judge(p, true, 1.05, 0.5);
+  CHECK(j.outcome == Outcome::valid);
+  CHECK(j.pair_fail_step == -1);
+  CHECK(j.replay_ok);
+  REQUIRE(std::isfinite(j.goal_error));
+  CHECK(j.goal_error < 5e-3);
+  CHECK(j.goal_error == Approx(goal_norm(j.replay_y - 1.05, j.replay_xd - 0.5)));
+}
+
+TEST_CASE("judge: a plan with a known failing pair is invalid", "[eval][judge]") {
+  // (1.2, 1.0, -0.3, 0) slips (spec §5 reference).
+  const auto p = make_plan({1.05, 1.2, 1.05}, {0.5, 1.0, 0.5}, {kA, -0.3}, {kL, 0.0});
+  const Judgement j = judge(p, true, 1.05, 0.5);
+  CHECK(j.outcome == Outcome::invalid);
+  CHECK(j.pair_fail_step == 1);
+  CHECK(j.pair_fail_status == sim::StepStatus::slip);
+  CHECK(std::isnan(j.goal_error));
+  // Not reported as solved: declared infeasible whatever the pairs do.
+  CHECK(judge(p, false, 1.05, 0.5).outcome == Outcome::infeasible);
+  // A first pair below y = cos(alpha) has no touchdown.
+  const auto q = make_plan({0.95, 1.05}, {0.0, 0.5}, {0.0}, {0.05});
+  const Judgement jq = judge(q, true, 1.05, 0.5);
+  CHECK(jq.outcome == Outcome::invalid);
+  CHECK(jq.pair_fail_step == 0);
+  CHECK(jq.pair_fail_status == sim::StepStatus::no_touchdown);
+  CHECK_FALSE(jq.replay_ok);
+}
+
+TEST_CASE("judge: a replay that diverges from the planned states is caught", "[eval][judge]") {
+  // A vertical hop (y0, 0, 0, dL0) with a retraction really ends at a low apex y1 < 1; the plan
+  // claims s_1 = (1.1, 0), from which (0, 0.05) is valid (spec §5), but from the true s_1 the
+  // foot starts below the ground.
+  const sim::Params params;
+  double y0 = 0, dL0 = 0;
+  for (double yy : {1.0, 1.02, 1.05, 1.1})
+    for (int k = 0; k <= 20 && y0 == 0; ++k) {
+      const double d = -0.05 + 0.0025 * k;
+      const sim::StepResult r0 = sim::step(params, yy, 0.0, 0.0, d);
+      if (r0.status == sim::StepStatus::valid && r0.y1 < 0.995) {
+        y0 = yy;
+        dL0 = d;
+      }
+    }
+  REQUIRE(y0 > 0);
+  REQUIRE(sim::step(params, 1.1, 0.0, 0.0, 0.05).status == sim::StepStatus::valid);
+  const auto p = make_plan({y0, 1.1, 1.1}, {0.0, 0.0, 0.0}, {0.0, 0.0}, {dL0, 0.05});
+  const Judgement j = judge(p, true, 1.1, 0.0);
+  CHECK(j.outcome == Outcome::valid);  // every planned pair is valid
+  CHECK(j.pair_fail_step == -1);
+  CHECK_FALSE(j.replay_ok);           // ... but the open-loop replay fails at step 1
+  CHECK(j.replay_fail_step == 1);
+  CHECK(j.replay_fail_status == sim::StepStatus::no_touchdown);
+  CHECK(std::isnan(j.goal_error));
+}
+
+TEST_CASE("tasks: deterministic, in the box, independent of the count", "[eval][tasks]") {
+  const auto a = draw_tasks(500, 7), b = draw_tasks(500, 7), c = draw_tasks(20, 7), d = draw_tasks(20, 8);
+  REQUIRE(a.size() == 500);
+  double lo_y = 2, hi_y = 0, lo_x = 2, hi_x = -2;
+  int below = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].id == int(i));
+    CHECK(a[i].y0 == b[i].y0);
+    CHECK(a[i].xdg == b[i].xdg);
+    CHECK(sim::Box::contains_state(a[i].y0, a[i].xd0));
+    CHECK(sim::Box::contains_state(a[i].yg, a[i].xdg));
+    lo_y = std::min({lo_y, a[i].y0, a[i].yg});
+    hi_y = std::max({hi_y, a[i].y0, a[i].yg});
+    lo_x = std::min({lo_x, a[i].xd0, a[i].xdg});
+    hi_x = std::max({hi_x, a[i].xd0, a[i].xdg});
+    below += a[i].y0 < 0.8944;
+  }
+  // Spread over the whole box (uniform): about a quarter start below y = 0.8944.
+  CHECK(lo_y < 0.81);
+  CHECK(hi_y > 1.19);
+  CHECK(lo_x < -0.95);
+  CHECK(hi_x > 0.95);
+  CHECK(below > 90);
+  CHECK(below < 150);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    CHECK(c[i].y0 == a[i].y0);
+    CHECK(c[i].xd0 == a[i].xd0);
+    CHECK(c[i].yg == a[i].yg);
+    CHECK(c[i].xdg == a[i].xdg);
+  }
+  CHECK(d[0].y0 != c[0].y0);
+}
+
+TEST_CASE("table: percentages add up to 100 per column", "[eval][table]") {
+  for (int a = 0; a <= 25; ++a)
+    for (int b = 0; b <= 25; ++b)
+      for (int c = 0; c <= 25; ++c) {
+        if (a + b + c == 0) continue;
+        int t[3];
+        percent_tenths(a, b, c, t);
+        REQUIRE(t[0] + t[1] + t[2] == 1000);
+        for (int i = 0; i < 3; ++i) REQUIRE(std::abs(t[i] - 1000.0 * (i == 0 ? a : i == 1 ? b : c) / (a + b + c)) < 1.0);
+      }
+  CHECK(tenths_text(254) == "25.4");
+  CHECK(tenths_text(1000) == "100.0");
+  CHECK(tenths_text(5) == "0.5");
+
+  // Counts chosen so that naive rounding would not add up (1/3 each, 1/7, ...).
+  std::vector<CellStats> stats;
+  const int counts[8][3] = {{1, 1, 1}, {1, 2, 4}, {3, 3, 1}, {0, 0, 7}, {2, 2, 2}, {5, 1, 1}, {1, 5, 1}, {333, 333, 334}};
+  const auto cells = table1_cells();
+  REQUIRE(cells.size() == 8);
+  for (int i = 0; i < 8; ++i) {
+    CellStats s;
+    s.cell = cells[i];
+    s.infeasible = counts[i][0];
+    s.invalid = counts[i][1];
+    s.valid = counts[i][2];
+    s.tasks = s.infeasible + s.invalid + s.valid;
+    s.mean_ms = 1.5;
+    stats.push_back(s);
+  }
+  const std::string md = table1_markdown(stats, "test");
+  const std::regex triplet(R"((\d+\.\d) / (\d+\.\d) / (\d+\.\d) \|)");
+  int found = 0;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), triplet); it != std::sregex_iterator(); ++it) {
+    const double sum = std::stod((*it)[1]) + std::stod((*it)[2]) + std::stod((*it)[3]);
+    CHECK(std::abs(sum - 100.0) < 1e-9);
+    ++found;
+  }
+  CHECK(found == 8);  // our eight cells (the paper's entries end in ", s]", not "|")
+  CHECK(md.find("3 steps, state objective") != std::string::npos);
+  CHECK(md.find("[25.4 / 27.6 / 47.0, 0.29 s]") != std::string::npos);
+}
+
+TEST_CASE("run: results do not depend on the thread count", "[eval][run]") {
+  EvalConfig cfg;
+  cfg.cells = {{3, PlannerObjective::none, true}, {3, PlannerObjective::none, false}};
+  const auto tasks = draw_tasks(4, 3);
+  cfg.threads = 1;
+  const EvalRun a = run_evaluation(cfg, tasks);
+  cfg.threads = 2;
+  const EvalRun b = run_evaluation(cfg, tasks);
+  REQUIRE(a.results.size() == 8);
+  REQUIRE(b.results.size() == 8);
+  for (std::size_t i = 0; i < a.results.size(); ++i) {
+    CHECK(a.results[i].plan.status == b.results[i].plan.status);
+    CHECK(a.results[i].plan.alpha == b.results[i].plan.alpha);
+    CHECK(a.results[i].judgement.outcome == b.results[i].judgement.outcome);
+  }
+  const auto st = a.stats(0);
+  REQUIRE(st.size() == 2);
+  CHECK(st[0].tasks == 4);
+  CHECK(st[0].infeasible + st[0].invalid + st[0].valid == 4);
+}
+
+#ifdef FMP_HAVE_IPOPT
+TEST_CASE("ipopt: holds the running fixed point, meets the NLP constraints, agrees with the SQP", "[eval][ipopt]") {
+  REQUIRE(ipopt_available());
+  constexpr int N = 3;
+  using Planner = FootstepPlanner<double, N>;
+  using Nlp = Planner::Nlp;
+  PlannerSettings<double> s;  // margin on, default epsilon, state objective
+  const IpoptPlan ip = ipopt_plan(N, s, 1.05, 0.5, 1.05, 0.5);
+  INFO("Ipopt: " << ip.ipopt_status);
+  REQUIRE(ip.plan.status == Status::solved);
+  REQUIRE(ip.plan.horizon == N);
+
+  // The NLP constraints at Ipopt's point, through the unscaled evaluation.
+  auto nlp = std::make_unique<Nlp>();
+  nlp->s0 << 1.05, 0.5;
+  nlp->goal << 1.05, 0.5;
+  nlp->margin_on = true;
+  nlp->epsilon = s.epsilon;
+  nlp->objective = s.objective;
+  Nlp::Vec x;
+  for (int n = 0; n < N; ++n) {
+    x(Nlp::action_index(n)) = ip.plan.alpha[n];
+    x(Nlp::action_index(n) + 1) = ip.plan.dL[n];
+    x(Nlp::state_index(n + 1)) = ip.plan.y[n + 1];
+    x(Nlp::state_index(n + 1) + 1) = ip.plan.xd[n + 1];
+  }
+  auto e = std::make_unique<NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI>>();
+  REQUIRE(nlp->evaluate_unscaled(x, *e));
+  CHECK(e->cE.cwiseAbs().maxCoeff() <= 1e-6);
+  CHECK(e->cI.minCoeff() >= -1e-6);
+  const Nlp::Vec u = Nlp::to_scaled(x);
+  CHECK(u.cwiseAbs().maxCoeff() <= 1 + 1e-6);
+  CHECK(ip.plan.max_violation <= 1e-6);
+  // Holding the fixed point: the states stay at it, the actions are the fixed point's.
+  for (int n = 0; n <= N; ++n) {
+    CHECK(ip.plan.y[n] == Approx(1.05).margin(1e-4));
+    CHECK(ip.plan.xd[n] == Approx(0.5).margin(1e-4));
+  }
+  // The same task through the firmware SQP: same solution (unique: objective 0, P(s, a) = s).
+  const host::PlanRecord sq = host::plan_task<double>(N, s, 1.05, 0.5, 1.05, 0.5);
+  if (sq.status == Status::solved) {
+    for (int n = 0; n < N; ++n) {
+      CHECK(ip.plan.alpha[n] == Approx(sq.alpha[n]).margin(1e-4));
+      CHECK(ip.plan.dL[n] == Approx(sq.dL[n]).margin(1e-4));
+      CHECK(ip.plan.y[n + 1] == Approx(sq.y[n + 1]).margin(1e-4));
+      CHECK(ip.plan.xd[n + 1] == Approx(sq.xd[n + 1]).margin(1e-4));
+    }
+  } else {
+    WARN("the SQP did not solve the fixed-point task (" << to_string(sq.status) << "): no comparison");
+  }
+  // Judged by the simulator: the learned models are close enough that the plan is valid.
+  CHECK(judge(ip.plan, true, 1.05, 0.5).outcome == Outcome::valid);
+}
+
+TEST_CASE("ipopt: worker processes give the same results as one process", "[eval][ipopt][run]") {
+  EvalConfig cfg;
+  cfg.cells = {{3, PlannerObjective::none, false}};
+  cfg.solvers = {SolverKind::sqp, SolverKind::ipopt};
+  cfg.ipopt.max_iter = 200;  // bounded and deterministic
+  const auto tasks = draw_tasks(3, 11);
+  cfg.threads = 1;
+  const EvalRun a = run_evaluation(cfg, tasks);
+  cfg.threads = 2;  // processes (MUMPS is not thread-safe)
+  const EvalRun b = run_evaluation(cfg, tasks);
+  REQUIRE(a.results.size() == 6);
+  REQUIRE(b.results.size() == 6);
+  for (std::size_t i = 0; i < a.results.size(); ++i) {
+    CHECK(a.results[i].solver_status == b.results[i].solver_status);
+    CHECK(a.results[i].plan.alpha == b.results[i].plan.alpha);
+    CHECK(a.results[i].plan.y == b.results[i].plan.y);
+    CHECK(a.results[i].judgement.outcome == b.results[i].judgement.outcome);
+    CHECK(a.results[i].judgement.replay_ok == b.results[i].judgement.replay_ok);
+  }
+}
+#endif
