@@ -65,8 +65,16 @@ Fault fault_for(std::uint32_t k) {
 }
 
 int open_bus(SocketCan& bus, const char* iface) {
+  // Receive the protocol's identifiers only, as planner_node does: a kernel acceptance filter
+  // keeps a cangen flood on foreign IDs from overflowing the socket (junk on our own IDs
+  // still arrives and must be rejected by CRC, length and counter checks).
+  static constexpr std::uint32_t kProtocolIds[] = {
+      fmp::can::ApexState::kId,     fmp::can::PlannedAction::kId,    fmp::can::GoalCommand::kId,
+      fmp::can::PlannerStatus::kId, fmp::can::PlannerHeartbeat::kId, fmp::can::PlantHeartbeat::kId};
   fmp::platform::SocketCanOptions opt;
   opt.rcvbuf_bytes = 1 << 20;
+  opt.filter_ids = kProtocolIds;
+  opt.filter_count = sizeof(kProtocolIds) / sizeof(kProtocolIds[0]);
   const CanIoStatus st = bus.open(iface, opt);
   if (st != CanIoStatus::ok) {
     std::fprintf(stderr, "open %s: %s (%s)\n", iface, fmp::platform::to_string(st),
