@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <unistd.h>
 
 #include "data/dataset.hpp"
 #include "data/npy.hpp"
@@ -20,7 +22,7 @@ double weighted_distance(const Pair& a, const Pair& b) {
   return std::sqrt(s);
 }
 std::string temp_dir(const std::string& name) {
-  auto p = std::filesystem::temp_directory_path() / ("fmp_test_" + name);
+  auto p = std::filesystem::temp_directory_path() / ("fmp_test_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(p);
   return p.string();
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "common/csv.hpp"
 
@@ -26,7 +27,10 @@ std::string slurp(const std::string& path) {
 }
 
 Run run(const std::string& args, const std::string& input) {
-  const std::string base = "aslip_cli_test_" + std::to_string(std::rand());
+  // ctest runs each test case as its own process in parallel: the pid keeps their files apart
+  // (std::rand() without a seed gives every process the same name).
+  static int counter = 0;
+  const std::string base = "aslip_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const std::string in = base + ".in", out = base + ".out", err = base + ".err";
   std::ofstream(in) << input;
   const std::string cmd = kTool + " " + args + " < " + in + " > " + out + " 2> " + err;
