@@ -1,5 +1,6 @@
 // bench_mlp: 4->64->64->3 (return map) and 4->64->64->1 (margin), forward only and
-// forward + Jacobian, float and double, relu / tanh / softplus / silu.
+// forward + Jacobian, float and double, relu / tanh / softplus / silu; and for tanh the
+// forward + Jacobian + Hessian of a weighted output sum (what the exact-Hessian SQP uses).
 #include <benchmark/benchmark.h>
 
 #include "fmp/mlp.hpp"
@@ -13,6 +14,26 @@ auto make_net() {
   using D = fmp::ModelData<S, Model>;
   return fmp::MlpNetwork<S, Model::inputs, Model::outputs, Model::width, Model::depth, Act>(
       D::p(), D::io(), D::is(), D::oo(), D::os());
+}
+
+template <typename S, typename Model>
+void BM_mlp_hessian(benchmark::State& state) {
+  const fmp::Mlp<S, Model> net;
+  using Net = fmp::Mlp<S, Model>;
+  typename Net::Input x[Model::self_test_count];
+  for (int i = 0; i < Model::self_test_count; ++i)
+    for (int j = 0; j < Model::inputs; ++j) x[i](j) = static_cast<S>(Model::self_test_inputs[i][j]);
+  typename Net::Output y, w = Net::Output::Constant(S(0.5));
+  typename Net::Jacobian J;
+  Eigen::Matrix<S, Model::inputs, Model::inputs> H;
+  int i = 0;
+  for (auto _ : state) {
+    net.evaluate(x[i], y, J, w, H);
+    benchmark::DoNotOptimize(H.data());
+    benchmark::DoNotOptimize(J.data());
+    benchmark::ClobberMemory();
+    i = (i + 1) % Model::self_test_count;
+  }
 }
 
 template <typename S, fmp::Activation Act, typename Model, bool WithJacobian>
@@ -48,6 +69,10 @@ using fmp::Activation;
   BENCHMARK_TEMPLATE(BM_mlp, S, Activation::ACT, M, false)->Name("margin/" #S "/" #ACT "/forward");      \
   BENCHMARK_TEMPLATE(BM_mlp, S, Activation::ACT, M, true)->Name("margin/" #S "/" #ACT "/jacobian");
 
+BENCHMARK_TEMPLATE(BM_mlp_hessian, double, R)->Name("return_map/double/tanh/hessian");
+BENCHMARK_TEMPLATE(BM_mlp_hessian, double, M)->Name("margin/double/tanh/hessian");
+BENCHMARK_TEMPLATE(BM_mlp_hessian, float, R)->Name("return_map/float/tanh/hessian");
+BENCHMARK_TEMPLATE(BM_mlp_hessian, float, M)->Name("margin/float/tanh/hessian");
 FMP_BENCH_ACT(double, relu)
 FMP_BENCH_ACT(double, tanh)
 FMP_BENCH_ACT(double, softplus)

@@ -1,7 +1,10 @@
 // Whole footstep-planner solves (cold start) for N = 3 and N = 4, margin constraints on and
-// off, state objective, epsilon 0.005, double and float, on a fixed seeded set of 200 random
-// tasks (s0 and goal uniform in the state box; about a quarter have no valid first step and
-// are declared infeasible). Each benchmark iteration is one solve; the task set is cycled.
+// off, state objective or none, the planner's default epsilon, double and float, exact
+// Hessian (the default) and the BFGS baseline in the same run, on a fixed seeded set of 200
+// random tasks (s0 and goal uniform in the state box; about half are infeasible, most of them
+// declared by the first-step pre-check). Each benchmark iteration is one solve; the task set
+// is cycled. BM_replan: the receding-horizon case, a warm replan from the planned s_1 of a
+// solved cold plan (what runs at every apex).
 // The sizeof of the planners is printed first. Medians:
 //   bench_planner --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // Per-solve median / p99 over the task set are reported as counters (median_us, p99_us).
@@ -46,8 +49,8 @@ void BM_plan(benchmark::State& state) {
   static fmp::FootstepPlanner<S, N> planner;  // static: large object
   fmp::PlannerSettings<S> s;
   s.margin_constraints = state.range(0) != 0;
-  s.objective = fmp::PlannerObjective::state;
-  s.epsilon = S(0.005);
+  s.objective = state.range(1) != 0 ? fmp::PlannerObjective::state : fmp::PlannerObjective::none;
+  s.sqp.hessian = state.range(2) != 0 ? fmp::SqpHessian::exact : fmp::SqpHessian::bfgs;
   if (planner.setup(s) != fmp::Status::solved) {
     state.SkipWithError("setup failed");
     return;
@@ -83,10 +86,54 @@ void BM_plan(benchmark::State& state) {
   }
 }
 
-BENCHMARK_TEMPLATE(BM_plan, double, 3)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_plan, double, 4)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_plan, float, 3)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_plan, float, 4)->ArgName("margin")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+template <typename S, int N>
+void BM_replan(benchmark::State& state) {
+  static fmp::FootstepPlanner<S, N> planner;
+  fmp::PlannerSettings<S> s;
+  if (planner.setup(s) != fmp::Status::solved) {
+    state.SkipWithError("setup failed");
+    return;
+  }
+  using V = Eigen::Matrix<S, 2, 1>;
+  fmp::Plan<S, N> cold, warm;
+  std::vector<double> times;
+  std::size_t k = 0;
+  long solved = 0, total = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const Task& q = tasks()[k++ % kTasks];
+    const V goal(S(q.yg), S(q.xdg));
+    const bool ok = planner.plan(V(S(q.y0), S(q.xd0)), goal, cold) == fmp::Status::solved;
+    const V next = cold.states.col(1);
+    state.ResumeTiming();
+    if (!ok) continue;
+    const auto t0 = std::chrono::steady_clock::now();
+    const fmp::Status st = planner.replan(next, goal, warm);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(warm);
+    times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    ++total;
+    if (st == fmp::Status::solved) ++solved;
+  }
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    state.counters["median_us"] = times[times.size() / 2];
+    state.counters["p99_us"] = times[std::min(times.size() - 1, times.size() * 99 / 100)];
+    state.counters["solved_pct"] = 100.0 * double(solved) / double(total);
+  }
+}
+
+// Args: margin (1 on, 0 off), objective (1 state, 0 none), Hessian (1 exact, 0 BFGS).
+#define FMP_PLAN_BENCH(S, N)                                                                              \
+  BENCHMARK_TEMPLATE(BM_plan, S, N)                                                                       \
+      ->ArgNames({"margin", "state_obj", "exact"})                                                        \
+      ->Args({1, 1, 1})->Args({1, 1, 0})->Args({1, 0, 1})->Args({1, 0, 0})->Args({0, 1, 1})                \
+      ->Unit(benchmark::kMicrosecond);                                                                    \
+  BENCHMARK_TEMPLATE(BM_replan, S, N)->Unit(benchmark::kMicrosecond);
+FMP_PLAN_BENCH(double, 3)
+FMP_PLAN_BENCH(double, 4)
+FMP_PLAN_BENCH(float, 3)
+FMP_PLAN_BENCH(float, 4)
 
 }  // namespace
 

@@ -19,8 +19,11 @@ set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
 # Cortex-M7, FPv5 double-precision FPU with 16 D registers, hard-float ABI, Thumb-2.
 set(FMP_CM7_CPU_FLAGS "-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb")
-# Section per function/object so --gc-sections drops everything unused.
-set(_fmp_common "${FMP_CM7_CPU_FLAGS} -ffunction-sections -fdata-sections")
+# Section per function/object so --gc-sections drops everything unused. -fno-math-errno:
+# nothing reads errno on bare metal; without it every sqrt/sqrtf is the VSQRT instruction
+# plus a compare and a call into newlib's sqrtf/sqrt (and errno) for the domain-error path.
+# (Results are unchanged: VSQRT is correctly rounded either way.)
+set(_fmp_common "${FMP_CM7_CPU_FLAGS} -ffunction-sections -fdata-sections -fno-math-errno")
 set(CMAKE_C_FLAGS_INIT "${_fmp_common}")
 set(CMAKE_ASM_FLAGS_INIT "${FMP_CM7_CPU_FLAGS}")
 # No exceptions, no RTTI; no thread-safe statics (single core, no RTOS: no __cxa_guard_*).

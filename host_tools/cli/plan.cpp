@@ -1,6 +1,6 @@
 // plan: footstep plans for tasks y0,xd0,yg,xdg (CSV on stdin, optional header), one row each.
 //   plan [--horizon N] [--objective state|none] [--margin on|off] [--epsilon E]
-//        [--precision double|float] [--max-iter K] [--threads T]
+//        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
 #include <iostream>
 
 #include "cli/args.hpp"
@@ -19,6 +19,9 @@ int run(const host::Args& args, int horizon, unsigned threads) {
   s.margin_constraints = margin == "on";
   s.epsilon = Scalar(args.number("epsilon", double(s.epsilon)));
   s.sqp.max_iter = static_cast<int>(args.integer("max-iter", s.sqp.max_iter, 1, 100000));
+  const std::string hess = args.str("hessian", s.sqp.hessian == SqpHessian::exact ? "exact" : "bfgs");
+  if (hess != "exact" && hess != "bfgs") throw std::runtime_error("--hessian must be 'exact' or 'bfgs'");
+  s.sqp.hessian = hess == "exact" ? SqpHessian::exact : SqpHessian::bfgs;
   if (validate(s) != Status::solved) throw std::runtime_error("invalid settings (is --epsilon within [-1, 1]?)");
   return host::run_csv_filter(std::cin, std::cout, std::cerr, "plan", {"y0", "xd0", "yg", "xdg"},
                               host::plan_csv_header(horizon),
@@ -30,11 +33,12 @@ int run(const host::Args& args, int horizon, unsigned threads) {
 
 int main(int argc, char** argv) {
   try {
-    host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "threads"},
+    host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads"},
                     {"help"});
     if (args.has("help")) {
       std::cout << "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
-                   "            [--precision double|float] [--max-iter K] [--threads T] < tasks.csv\n";
+                   "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
+                   "            < tasks.csv\n";
       return 0;
     }
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));

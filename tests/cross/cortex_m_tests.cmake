@@ -3,6 +3,10 @@
 #                               all checks but the planner's
 #   cortex_m7.selftest.planner  the planner checks (fixed tasks, N = 3, 4, float, double)
 #   cortex_m7.selftest.icount   the same image under -icount: calibration + measurements
+#   cortex_m7.planner_image     the planner-only image (FootstepPlanner<float, 4>): its tasks
+#   cortex_m7.planner_image.icount   instructions per cold plan() / warm replan()
+#   cortex_m7.planner_image.size     size report; FAILS when flash > FMP_FLASH_BUDGET or
+#                               RAM (.data + .bss + stack high-water mark) > FMP_RAM_BUDGET
 #   cortex_m7.no_heap.*         the no-heap link check: clean code links, allocations don't
 set(FMP_QEMU_SYSTEM_ARM qemu-system-arm CACHE STRING "qemu-system-arm for the bare-metal tests")
 set(FMP_ICOUNT_SHIFT 3 CACHE STRING "QEMU -icount shift for instruction counts (2^S ns/insn)")
@@ -34,6 +38,34 @@ if(TARGET fmp_selftest)
             -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.icount.log -DTIMEOUT=240 -P ${_run})
   set_tests_properties(cortex_m7.selftest.icount PROPERTIES TIMEOUT 300
     LABELS "cross;qemu;icount")
+endif()
+
+if(TARGET fmp_planner_image)
+  string(REPLACE ";" "|" _qemu_arg "${_qemu}")
+  set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
+  set(_img $<TARGET_FILE:fmp_planner_image>)
+  add_test(NAME cortex_m7.planner_image
+    COMMAND ${CMAKE_COMMAND} "-DQEMU=${_qemu_arg}" -DIMAGE=${_img} "-DREQUIRE=RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.planner_image PROPERTIES TIMEOUT 300
+    LABELS "cross;qemu;planner")
+  add_test(NAME cortex_m7.planner_image.icount
+    COMMAND ${CMAKE_COMMAND}
+            "-DQEMU=${_qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
+            -DIMAGE=${_img} -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT}
+            "-DREQUIRE=PASS icount.calibration.*measure planner.n4.float/plan.*RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.icount.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.planner_image.icount PROPERTIES TIMEOUT 300
+    LABELS "cross;qemu;icount;planner")
+  # The budgets of issue 7: flash <= 256 KiB, RAM (static + stack high-water mark) <= 64 KiB.
+  add_test(NAME cortex_m7.planner_image.size
+    COMMAND ${CMAKE_COMMAND} -DELF=${_img} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
+            "-DQEMU=${_qemu_arg}" -DENFORCE=ON
+            -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.size.txt
+            -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake)
+  set_tests_properties(cortex_m7.planner_image.size PROPERTIES TIMEOUT 300
+    LABELS "cross;qemu;size;planner")
 endif()
 
 # The no-heap check, both ways: a separate small project (tests/cross/no_heap_probe) built

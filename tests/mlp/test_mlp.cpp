@@ -292,3 +292,73 @@ TEST_CASE("Mlp objects are small and read weights in place", "[mlp]") {
   for (int i = 0; i < R::param_count; i += 97)
     CHECK(netf.params()[i] == static_cast<float>(R::params[i]));
 }
+
+namespace {
+// The Hessian overload against central differences of w'J (J from the reverse-mode overload,
+// an independent code path), and its J against that overload.
+template <typename Model, typename Net>
+void check_hessian(const Net& net, double rel_step, double tolerance) {
+  using S = typename Net::Input::Scalar;
+  for (int i = 0; i < Model::self_test_count; ++i) {
+    typename Net::Input x;
+    for (int j = 0; j < Model::inputs; ++j) x(j) = static_cast<S>(Model::self_test_inputs[i][j]);
+    typename Net::Output w;
+    for (int k = 0; k < Model::outputs; ++k) w(k) = static_cast<S>(0.5 + 0.7 * k - 0.3 * i);
+    typename Net::Output y, y_ref;
+    typename Net::Jacobian J, J_ref;
+    Eigen::Matrix<S, Model::inputs, Model::inputs> H;
+    REQUIRE(net.evaluate(x, y, J, w, H) == fmp::Status::solved);
+    REQUIRE(net.evaluate(x, y_ref, J_ref) == fmp::Status::solved);
+    const double jmax = std::max(1.0, static_cast<double>(J_ref.cwiseAbs().maxCoeff()));
+    CHECK(static_cast<double>((y - y_ref).cwiseAbs().maxCoeff()) <= 10 * tol<S>());
+    CHECK(static_cast<double>((J - J_ref).cwiseAbs().maxCoeff()) / jmax <= 10 * tol<S>());
+    CHECK(static_cast<double>((H - H.transpose()).cwiseAbs().maxCoeff()) <=
+          10 * tol<S>() * std::max(1.0, static_cast<double>(H.cwiseAbs().maxCoeff())));
+    const double hmax = std::max(1.0, static_cast<double>(H.cwiseAbs().maxCoeff()));
+    for (int j = 0; j < Model::inputs; ++j) {
+      const S h = static_cast<S>(rel_step * Model::in_scale[j]);
+      typename Net::Input xp = x, xm = x;
+      xp(j) += h;
+      xm(j) -= h;
+      typename Net::Jacobian Jp, Jm;
+      net.evaluate(xp, y_ref, Jp);
+      net.evaluate(xm, y_ref, Jm);
+      const auto gp = (w.transpose() * Jp).eval(), gm = (w.transpose() * Jm).eval();
+      for (int c = 0; c < Model::inputs; ++c) {
+        const double fd = static_cast<double>((gp(c) - gm(c)) / (xp(j) - xm(j)));
+        INFO(Model::name << " act " << fmp::to_string(Net::activation) << " vector " << i << " H(" << c
+                         << "," << j << ")");
+        CHECK(std::abs(fd - static_cast<double>(H(c, j))) / hmax <= tolerance);
+      }
+    }
+  }
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("Mlp Hessian of a weighted output sum matches finite differences of J", "[mlp]", float,
+                   double) {
+  using S = TestType;
+  const bool dbl = std::is_same<S, double>::value;
+  const double step = dbl ? 1e-6 : 1e-2;
+  const double tolerance = dbl ? 1e-6 : 5e-3;
+  using T = fmp::test_models::TinyTanh;
+  check_hessian<T>(fmp::Mlp<S, T>(), step, tolerance);
+  check_hessian<T>(make_net_as<S, fmp::Activation::softplus, T>(), step, tolerance);
+  check_hessian<T>(make_net_as<S, fmp::Activation::silu, T>(), step, tolerance);
+  using R = fmp::models::ReturnMapModel;
+  using F = fmp::models::FailureMarginModel;
+  check_hessian<R>(fmp::Mlp<S, R>(), dbl ? 1e-6 : 1e-2, dbl ? 1e-5 : 2e-2);
+  check_hessian<F>(fmp::Mlp<S, F>(), dbl ? 1e-6 : 1e-2, dbl ? 1e-5 : 2e-2);
+}
+
+TEST_CASE("Mlp Hessian of a ReLU network is zero", "[mlp]") {
+  using U = fmp::test_models::TinyRelu;
+  const fmp::Mlp<double, U> net;
+  fmp::Mlp<double, U>::Input x;
+  for (int j = 0; j < U::inputs; ++j) x(j) = U::self_test_inputs[0][j];
+  fmp::Mlp<double, U>::Output y, w = fmp::Mlp<double, U>::Output::Ones();
+  fmp::Mlp<double, U>::Jacobian J;
+  Eigen::Matrix<double, U::inputs, U::inputs> H;
+  REQUIRE(net.evaluate(x, y, J, w, H) == fmp::Status::solved);
+  CHECK(H.cwiseAbs().maxCoeff() == 0.0);
+}

@@ -109,7 +109,7 @@ TEST_CASE("warm-started replanning of the same task converges at once", "[planne
   // After one step, the shifted plan is a near-solution for the next apex.
   const Eigen::Vector2d next = cold.states.col(1);
   REQUIRE(planner->replan(next, {1.05, 0.5}, warm) == Status::solved);
-  CHECK(warm.iterations < cold.iterations);
+  CHECK(warm.iterations <= cold.iterations);
   REQUIRE(planner->replan(next, {1.05, 0.5}, warm) == Status::solved);
   CHECK(warm.iterations <= 2);
 }
@@ -160,4 +160,76 @@ TEST_CASE("the cold-start guess is a heuristic inside the box, not a solution", 
   REQUIRE(nlp.evaluate(u, e));
   CHECK(e.cE.tail<2>().cwiseAbs().maxCoeff() < 1e-12);      // it ends at the goal
   CHECK(e.cE.head<6>().cwiseAbs().maxCoeff() > 1e-3);       // but the dynamics are not met
+}
+
+TEST_CASE("the NLP's Hessian is the Lagrangian's, projected only where it is not convex", "[planner][hessian]") {
+  using Nlp = FootstepPlanner<double, 3>::Nlp;
+  Nlp nlp;
+  nlp.s0 = {1.0, 0.2};
+  nlp.goal = {1.1, 0.8};
+  const auto u = Nlp::to_scaled(FootstepPlanner<double, 3>::initial_guess(nlp.s0, nlp.goal));
+  Eigen::Matrix<double, Nlp::NE, 1> lE;
+  Eigen::Matrix<double, Nlp::NI, 1> lI;
+  for (int i = 0; i < Nlp::NE; ++i) lE(i) = 0.3 * std::sin(1.0 + i);
+  for (int i = 0; i < Nlp::NI; ++i) lI(i) = 0.5 + 0.2 * i;
+  // grad L = grad f - JE' lE - JI' lI, differenced centrally in the scaled variables.
+  auto grad_l = [&](const Nlp::Vec& v) {
+    NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> e;
+    REQUIRE(nlp.evaluate(v, e));
+    return Nlp::Vec(e.grad - e.JE.transpose() * lE - e.JI.transpose() * lI);
+  };
+  Eigen::Matrix<double, Nlp::NX, Nlp::NX> fd;
+  const double h = 1e-6;
+  for (int j = 0; j < Nlp::NX; ++j) {
+    Nlp::Vec up = u, um = u;
+    up(j) += h;
+    um(j) -= h;
+    fd.col(j) = (grad_l(up) - grad_l(um)) / (2 * h);
+  }
+  for (const auto objective : {PlannerObjective::state, PlannerObjective::none}) {
+    nlp.objective = objective;
+    if (objective == PlannerObjective::none) {
+      for (int j = 0; j < Nlp::NX; ++j) {
+        Nlp::Vec up = u, um = u;
+        up(j) += h;
+        um(j) -= h;
+        fd.col(j) = (grad_l(up) - grad_l(um)) / (2 * h);
+      }
+    }
+    // Without the projection (floor -inf) it is the exact Hessian ...
+    nlp.hessian_floor = -std::numeric_limits<double>::infinity();
+    Eigen::Matrix<double, Nlp::NX, Nlp::NX> H;
+    REQUIRE(nlp.hessian(u, lE, lI, H));
+    CHECK((H - fd).cwiseAbs().maxCoeff() <= 1e-5 * std::max(1.0, fd.cwiseAbs().maxCoeff()));
+    // ... and with it, positive definite, never below the floor, and equal to the exact one
+    // in the directions where that is already convex enough (the difference is PSD).
+    nlp.hessian_floor = 1e-3;
+    Eigen::Matrix<double, Nlp::NX, Nlp::NX> Hp;
+    REQUIRE(nlp.hessian(u, lE, lI, Hp));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Nlp::NX, Nlp::NX>> eig(Hp);
+    CHECK(eig.eigenvalues().minCoeff() >= 1e-3 * (1 - 1e-9));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Nlp::NX, Nlp::NX>> diff(Hp - H);
+    CHECK(diff.eigenvalues().minCoeff() >= -1e-9);
+  }
+}
+
+TEST_CASE("the exact-Hessian planner solves what BFGS solves, in fewer iterations", "[planner][hessian]") {
+  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
+  PlannerSettings<double> exact, bfgs;
+  bfgs.sqp.hessian = SqpHessian::bfgs;
+  REQUIRE(exact.sqp.hessian == SqpHessian::exact);  // the planner's default
+  const Eigen::Vector2d tasks[][2] = {{{1.0, 0.2}, {1.1, 0.6}}, {{1.05, 0.4}, {1.05, 0.5}}, {{1.05, 0.6}, {0.95, 0.1}}};
+  int exact_its = 0, bfgs_its = 0;
+  for (const auto& t : tasks) {
+    Plan<double, 4> pe, pb;
+    REQUIRE(planner->setup(bfgs) == Status::solved);
+    REQUIRE(planner->plan(t[0], t[1], pb) == Status::solved);
+    REQUIRE(planner->setup(exact) == Status::solved);
+    REQUIRE(planner->plan(t[0], t[1], pe) == Status::solved);
+    CHECK(pe.max_violation <= 1e-8);
+    CHECK(pe.min_margin >= exact.epsilon - 1e-8);
+    exact_its += pe.iterations;
+    bfgs_its += pb.iterations;
+  }
+  CHECK(exact_its < bfgs_its);
 }

@@ -103,6 +103,13 @@ TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
   s.armijo = 0.5; bad(s); s = {};
   s.armijo = 0; bad(s); s = {};
   s.qp.max_iter = 0; bad(s); s = {};
+  s.tol_infeasible = -1; bad(s); s = {};
+  s.tol_infeasible = nan; bad(s); s = {};
+  s.hessian = static_cast<fmp::SqpHessian>(7); bad(s); s = {};
+  // The exact Hessian is asked of a problem that has none.
+  s.hessian = fmp::SqpHessian::exact;
+  CHECK(Solver::solve(P{}, s, P::x0(), ws, r) == fmp::Status::bad_settings);
+  s = {};
   Eigen::Matrix<double, 4, 1> x0 = P::x0();
   x0(2) = nan;
   CHECK(Solver::solve(P{}, s, x0, ws, r) == fmp::Status::bad_input);
@@ -141,4 +148,55 @@ TEST_CASE("SQP warm start with a shifted solution converges quickly", "[sqp][war
   CHECK(Solver::solve(P{}, fmp::SqpSettings<double>{}, start, ws, w) == fmp::Status::solved);
   CHECK(w.iterations < r.iterations);
   CHECK(w.f == Approx(r.f).epsilon(1e-8));
+}
+
+namespace {
+// min (x-1)^2 + (y-2)^2  s.t.  x^2 + y^2 = 1: the optimum is (1, 2)/sqrt(5), lambda = 1 - sqrt(5)
+// (grad f = lambda grad c). grad^2 L = (2 - 2 lambda) I, given to the SQP with a floor.
+struct Circle {
+  using Scalar = double;
+  static constexpr int NX = 2, NE = 1, NI = 0;
+  int* hessian_calls = nullptr;
+  void bounds(Eigen::Vector2d& l, Eigen::Vector2d& u) const {
+    l.setConstant(-10);
+    u.setConstant(10);
+  }
+  bool evaluate(const Eigen::Vector2d& x, fmp::NlpEvaluation<double, 2, 1, 0>& e) const {
+    e.f = (x(0) - 1) * (x(0) - 1) + (x(1) - 2) * (x(1) - 2);
+    e.grad << 2 * (x(0) - 1), 2 * (x(1) - 2);
+    e.cE << x.squaredNorm() - 1;
+    e.JE << 2 * x(0), 2 * x(1);
+    return true;
+  }
+  bool hessian(const Eigen::Vector2d&, const Eigen::Matrix<double, 1, 1>& lE, const Eigen::Matrix<double, 0, 1>&,
+               Eigen::Matrix2d& H) const {
+    if (hessian_calls) ++*hessian_calls;
+    H = std::max(2 - 2 * lE(0), 1e-3) * Eigen::Matrix2d::Identity();
+    return true;
+  }
+};
+}  // namespace
+
+TEST_CASE("SQP with the problem's exact Hessian converges to the optimum, faster than BFGS", "[sqp][hessian]") {
+  using Solver = fmp::SqpSolver<Circle>;
+  static Solver::Workspace ws;
+  Solver::Result exact_r, bfgs_r;
+  int calls = 0;
+  Circle prob;
+  prob.hessian_calls = &calls;
+  fmp::SqpSettings<double> s;
+  s.hessian = fmp::SqpHessian::exact;
+  const Eigen::Vector2d x0(2.0, -1.0);
+  REQUIRE(Solver::solve(prob, s, x0, ws, exact_r) == fmp::Status::solved);
+  const double r5 = std::sqrt(5.0);
+  CHECK(exact_r.x(0) == Approx(1 / r5).margin(1e-8));
+  CHECK(exact_r.x(1) == Approx(2 / r5).margin(1e-8));
+  CHECK(exact_r.lambda_E(0) == Approx(1 - r5).margin(1e-6));
+  CHECK(calls >= exact_r.iterations);
+  s.hessian = fmp::SqpHessian::bfgs;
+  calls = 0;
+  REQUIRE(Solver::solve(prob, s, x0, ws, bfgs_r) == fmp::Status::solved);
+  CHECK(calls == 0);
+  CHECK(bfgs_r.x.isApprox(exact_r.x, 1e-7));
+  CHECK(exact_r.iterations < bfgs_r.iterations);
 }

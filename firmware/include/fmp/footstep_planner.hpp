@@ -16,6 +16,7 @@
 //   planner.replan({...}, {...}, plan);                  // warm start, shifted by one step
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -61,6 +62,10 @@ struct PlannerSettings {
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
+    // The nets' second derivatives are cheap (FootstepNlp::hessian): on 400 random N = 4
+    // tasks with the state objective, the exact Hessian solved 206 vs BFGS's 179, with a
+    // median of 5 iterations instead of 25 and 1 iteration limit instead of 21.
+    s.hessian = SqpHessian::exact;
     s.max_iter = 100;
     // In float the networks' rounding noise keeps the scaled stationarity near sqrt(eps)
     // (3.5e-4); asking for exactly that stalls the line search on some targets (seen on
@@ -115,6 +120,7 @@ struct FootstepNlp {
   bool margin_on = true;
   S epsilon = S(0.03);
   PlannerObjective objective = PlannerObjective::state;
+  S hessian_floor = S(1e-3);  // smallest curvature the exact-Hessian model keeps (scaled units)
 
   static constexpr int action_index(int n) { return 4 * n; }     // a_n
   static constexpr int state_index(int n) { return 4 * n - 2; }  // s_n, n >= 1
@@ -155,6 +161,73 @@ struct FootstepNlp {
     e.JE = e.JE * r.asDiagonal();
     e.JI = e.JI * r.asDiagonal();
     return true;
+  }
+
+  // Lagrangian Hessian for SqpHessian::exact, in scaled variables. Per step n, the nets'
+  // curvature in (s_n, a_n), weighted by the multipliers of the rows that use them, is
+  // projected onto {eigenvalues >= hessian_floor} (a 4 x 4 eigendecomposition; the model need
+  // not be convex, the QP must be); the objective's curvature is added exactly (it is convex).
+  bool hessian(const Vec& u, const Eigen::Matrix<S, NE, 1>& lambda_E, const Eigen::Matrix<S, NI, 1>& lambda_I,
+               Eigen::Matrix<S, NX, NX>& H) const {
+    const Vec x = from_scaled(u);
+    const Vec r = radius();
+    H.setZero();
+    typename Mlp<S, PModel>::Input in;
+    typename Mlp<S, PModel>::Output p, wp;
+    typename Mlp<S, PModel>::Jacobian Jp;
+    typename Mlp<S, MModel>::Output m, wm;
+    typename Mlp<S, MModel>::Jacobian Jm;
+    Eigen::Matrix<S, 4, 4> Hp, Hm, W;
+    for (int n = 0; n < N; ++n) {
+      const Vec2 sn = state(x, n);
+      in << sn(0), sn(1), x(action_index(n)), x(action_index(n) + 1);
+      wp << S(0), -lambda_E(2 * n), -lambda_E(2 * n + 1);
+      if (P.evaluate(in, p, Jp, wp, Hp) != Status::solved) return false;
+      W = Hp;
+      if (margin_on) {
+        wm << -lambda_I(n);
+        if (M.evaluate(in, m, Jm, wm, Hm) != Status::solved) return false;
+        W += Hm;
+      }
+      // Variables of this step: s_n (absent for n = 0) then a_n, in scaled units.
+      const int first = n == 0 ? 2 : 0;
+      const int k0 = n == 0 ? action_index(0) : state_index(n);
+      Eigen::Matrix<S, 4, 1> rs;
+      rs << (n == 0 ? S(0) : r(state_index(n))), (n == 0 ? S(0) : r(state_index(n) + 1)), r(action_index(n)),
+          r(action_index(n) + 1);
+      W = rs.asDiagonal() * W * rs.asDiagonal();
+      if (!W.allFinite()) return false;
+      if (first == 0) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, 4, 4>> eig(W);
+        if (eig.info() != Eigen::Success) return false;
+        const Eigen::Matrix<S, 4, 1> ev = eig.eigenvalues().cwiseMax(hessian_floor);
+        H.template block<4, 4>(k0, k0) += eig.eigenvectors() * ev.asDiagonal() * eig.eigenvectors().transpose();
+      } else {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, 2, 2>> eig(W.template block<2, 2>(2, 2));
+        if (eig.info() != Eigen::Success) return false;
+        const Eigen::Matrix<S, 2, 1> ev = eig.eigenvalues().cwiseMax(hessian_floor);
+        H.template block<2, 2>(k0, k0) += eig.eigenvectors() * ev.asDiagonal() * eig.eigenvectors().transpose();
+      }
+    }
+    // s_N (= the goal) feeds no network: the floor keeps its block positive definite.
+    for (int c = 0; c < 2; ++c) H(state_index(N) + c, state_index(N) + c) += std::max(hessian_floor, S(0));
+    if (objective == PlannerObjective::state) {
+      // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0 is data.
+      const S q[2] = {S(6.25), S(0.25)};
+      for (int n = 0; n < N; ++n) {
+        for (int c = 0; c < 2; ++c) {
+          const int j = state_index(n + 1) + c;
+          H(j, j) += S(2) * q[c] * r(j) * r(j);
+          if (n > 0) {
+            const int i = state_index(n) + c;
+            H(i, i) += S(2) * q[c] * r(i) * r(i);
+            H(i, j) -= S(2) * q[c] * r(i) * r(j);
+            H(j, i) -= S(2) * q[c] * r(i) * r(j);
+          }
+        }
+      }
+    }
+    return H.allFinite();
   }
 
   bool evaluate_unscaled(const Vec& x, NlpEvaluation<S, NX, NE, NI>& e) const {

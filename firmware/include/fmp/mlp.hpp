@@ -172,6 +172,66 @@ class MlpNetwork {
     return check(x, y);
   }
 
+  // Forward pass, J = dy/dx, and the Hessian H = d^2 (w'y) / dx^2 of one weighted sum of
+  // the outputs (what a Lagrangian needs: w = the multipliers of the rows that use y).
+  // Forward mode: the tangents T_l = dz_l/dx_s of every hidden layer give J at once, and
+  //   d^2 phi / dx_s^2 = sum_l T_l' diag(a_l .* f''(z_l)) T_l,   a_l = d phi / d h_l,
+  // because between the elementwise nonlinearities everything is affine.
+  // Cost: about Width * Width * In multiply-adds more than the forward pass (4->64->64,
+  // double, this machine: ~3 us, vs ~1-2 us for forward + reverse-mode Jacobian).
+  Status evaluate(const Input& x, Output& y, Jacobian& J, const Output& w,
+                  Eigen::Matrix<Scalar, In, In>& H) const noexcept {
+    using Tangent = Eigen::Matrix<Scalar, Width, In>;
+    Tangent T[Depth];  // dz_l / dx_s
+    Tangent DT;        // scratch: a diagonal scaling of some T_l
+    Derivatives d1, d2;  // f'(z_l), f''(z_l)
+    Hidden h, z, dl, ddl;
+    z.noalias() = first_weight().lazyProduct(scale_input(x));
+    z += bias(0);
+    T[0] = first_weight();
+    mlp_detail::apply_activation<Act, true>(z.array(), h.array(), dl.array());
+    mlp_detail::second_derivative<Act>(z.array(), h.array(), dl.array(), ddl.array());
+    d1.col(0) = dl;
+    d2.col(0) = ddl;
+    for (int l = 1; l < Depth; ++l) {
+      // Coefficient-wise (lazy) product: contiguous dot products, no GEMM packing.
+      DT = d1.col(l - 1).asDiagonal() * T[l - 1];
+      T[l].noalias() = hidden_weight(l).lazyProduct(DT);
+      z.noalias() = hidden_weight(l).lazyProduct(h);
+      z += bias(l);
+      mlp_detail::apply_activation<Act, true>(z.array(), h.array(), dl.array());
+      mlp_detail::second_derivative<Act>(z.array(), h.array(), dl.array(), ddl.array());
+      d1.col(l) = dl;
+      d2.col(l) = ddl;
+    }
+    Output ys;
+    ys.noalias() = last_weight().lazyProduct(h);
+    ys += last_bias();
+    unscale_output(ys, y);
+    DT = d1.col(Depth - 1).asDiagonal() * T[Depth - 1];
+    const Eigen::Matrix<Scalar, Out, In> Js = last_weight().lazyProduct(DT);
+    for (int k = 0; k < Out; ++k)
+      for (int j = 0; j < In; ++j) J(k, j) = out_scale_[k] * Js(k, j) / in_scale_[j];
+    // Reverse sweep for a_l = d phi / d h_l, accumulating each layer's curvature.
+    Output ws;
+    for (int k = 0; k < Out; ++k) ws(k) = w(k) * out_scale_[k];
+    Hidden a, g;
+    a.noalias() = last_weight().transpose() * ws;
+    Eigen::Matrix<Scalar, In, In> Hs = Eigen::Matrix<Scalar, In, In>::Zero();
+    for (int l = Depth - 1; l >= 0; --l) {
+      g = a.cwiseProduct(d2.col(l));
+      DT = g.asDiagonal() * T[l];
+      Hs.noalias() += T[l].transpose().lazyProduct(DT);
+      if (l > 0) {
+        g = a.cwiseProduct(d1.col(l));
+        a.noalias() = hidden_weight(l).transpose() * g;
+      }
+    }
+    for (int i = 0; i < In; ++i)
+      for (int j = 0; j < In; ++j) H(i, j) = Hs(i, j) / (in_scale_[i] * in_scale_[j]);
+    return check(x, y);
+  }
+
   const Scalar* params() const noexcept { return params_; }
 
  private:

@@ -6,5 +6,8 @@
 #   fmp_cortex_m_image(t)   makes executable t a no-heap mps2-an500 image (cmake/FmpCortexM.cmake)
 #   fmp_selftest            the self-test image (selftest/)
 #   fmp_size_report         text/data/bss, weights, stack high-water mark of fmp_selftest
+#   fmp_planner_image       the planner-only image (planner_image/): FootstepPlanner<float, 4>
+#   fmp_planner_size_report its size report against the flash and RAM budgets
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FmpCortexM.cmake)
 add_subdirectory(selftest)
+add_subdirectory(planner_image)

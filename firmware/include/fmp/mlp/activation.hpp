@@ -65,5 +65,34 @@ inline void apply_activation(const Eigen::ArrayBase<Z>& z, const Eigen::ArrayBas
   }
 }
 
+// f''(z) from z, a = f(z) and d = f'(z) (as written by apply_activation<Act, true>).
+//   relu 0, tanh -2 a d, softplus d (1 - d), silu s (1 - s) (2 + z (1 - 2 s)).
+template <Activation Act, typename Z, typename A, typename D, typename DD>
+inline void second_derivative(const Eigen::ArrayBase<Z>& z, const Eigen::ArrayBase<A>& a,
+                              const Eigen::ArrayBase<D>& d, const Eigen::ArrayBase<DD>& dd_out) {
+  using S = typename Z::Scalar;
+  auto& dd = const_cast<Eigen::ArrayBase<DD>&>(dd_out);
+  const S one(1);
+  const S two(2);
+  if constexpr (Act == Activation::relu) {
+    static_cast<void>(z);
+    static_cast<void>(a);
+    static_cast<void>(d);
+    dd.derived().setZero();
+  } else if constexpr (Act == Activation::tanh) {
+    static_cast<void>(z);
+    dd.derived() = -two * a * d;
+  } else if constexpr (Act == Activation::softplus) {
+    static_cast<void>(z);
+    static_cast<void>(a);
+    dd.derived() = d * (one - d);
+  } else {  // silu: recover the sigmoid s from a = z s (s = 1/(1+exp(-z)) directly)
+    static_cast<void>(a);
+    static_cast<void>(d);
+    const auto s = (one / (one + (-z).exp())).eval();
+    dd.derived() = s * (one - s) * (two + z * (one - two * s));
+  }
+}
+
 }  // namespace mlp_detail
 }  // namespace fmp

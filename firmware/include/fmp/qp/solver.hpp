@@ -84,11 +84,12 @@ class QpSolver {
     w.ni = ni;
     w.nc = ne + ni + n;
     w.trivially_infeasible = false;
-    w.H.setZero();
+    w.HLt.setZero();
+    w.Linv_diag.setZero();
     w.g.setZero();
     for (int i = 0; i < n; ++i) {
       w.g(i) = p.g(i);
-      for (int j = 0; j < n; ++j) w.H(i, j) = Scalar(0.5) * (p.H(i, j) + p.H(j, i));
+      for (int j = 0; j <= i; ++j) w.HLt(i, j) = Scalar(0.5) * (p.H(i, j) + p.H(j, i));
     }
     w.A.setZero();
     for (int i = 0; i < ne; ++i) {
@@ -110,14 +111,14 @@ class QpSolver {
       w.lo(r) = p.l(i);
       w.hi(r) = p.u(i);
     }
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n; ++j) {  // bounds: unit rows, already normalised
       const int r = ne + ni + j;
       if (!bound_ok(p.xl(j), p.xu(j))) return Status::bad_input;
-      w.A(r, j) = Scalar(1);
       w.lo(r) = p.xl(j);
       w.hi(r) = p.xu(j);
+      if (w.lo(r) > w.hi(r)) w.trivially_infeasible = true;
     }
-    for (int r = 0; r < w.nc; ++r) {
+    for (int r = 0; r < ne + ni; ++r) {
       if (w.lo(r) > w.hi(r)) w.trivially_infeasible = true;
       Scalar nrm = Scalar(0);
       for (int j = 0; j < n; ++j) nrm += w.A(r, j) * w.A(r, j);
@@ -143,13 +144,15 @@ class QpSolver {
       if (!cholesky(w, Scalar(0), s.pd_tol * dmax)) w.rho = std::sqrt(eps()) * std::max(Scalar(1), dmax);
     }
     if (w.rho > Scalar(0) && !cholesky(w, w.rho, Scalar(0))) return Status::bad_input;  // not convex
-    // L^{-T}: the starting J.
-    w.Linv_t.setZero();
+    // L^{-T}, the starting J, into the strict upper triangle of HLt and Linv_diag (L is in
+    // J, scratch).
+    const Mat& L = w.J;
     for (int c = 0; c < n; ++c) {
-      for (int i = c; i < n; ++i) {
-        Scalar sum = (i == c) ? Scalar(1) : Scalar(0);
-        for (int k = c; k < i; ++k) sum -= w.L(i, k) * w.Linv_t(c, k);
-        w.Linv_t(c, i) = sum / w.L(i, i);  // (L^{-1})(i, c) stored transposed
+      w.Linv_diag(c) = Scalar(1) / L(c, c);
+      for (int i = c + 1; i < n; ++i) {
+        Scalar sum = Scalar(0) - L(i, c) * w.Linv_diag(c);
+        for (int k = c + 1; k < i; ++k) sum -= L(i, k) * w.HLt(c, k);
+        w.HLt(c, i) = sum / L(i, i);  // (L^{-1})(i, c) stored transposed
       }
     }
     w.ready = true;
@@ -186,11 +189,7 @@ class QpSolver {
       Scalar dx = Scalar(0);
       for (int i = 0; i < w.n; ++i) dx = std::max(dx, std::abs(w.x(i) - w.xprox(i)));
       Scalar sc = Scalar(1);
-      for (int i = 0; i < w.n; ++i) {
-        Scalar hx = Scalar(0);
-        for (int j = 0; j < w.n; ++j) hx += w.H(i, j) * w.x(j);
-        sc = std::max(sc, std::max(std::abs(hx), std::abs(w.g(i))));
-      }
+      for (int i = 0; i < w.n; ++i) sc = std::max(sc, std::max(std::abs(h_row_x(w, i)), std::abs(w.g(i))));
       if (w.rho * dx <= s.opt_tol * sc) break;
       if (outer >= s.max_outer) {
         st = Status::iteration_limit;
@@ -205,6 +204,7 @@ class QpSolver {
   }
 
  private:
+  using Mat = typename Workspace::Mat;
   static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
   static bool bound_ok(Scalar lo, Scalar hi) {
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
@@ -212,43 +212,85 @@ class QpSolver {
   }
   static Scalar max_diag(const Workspace& w) {
     Scalar m = Scalar(0);
-    for (int i = 0; i < w.n; ++i) m = std::max(m, std::abs(w.H(i, i)));
+    for (int i = 0; i < w.n; ++i) m = std::max(m, std::abs(w.HLt(i, i)));
     return m;
   }
-  // L L' = H + shift I; false when a pivot is <= thr (or not finite).
+  // L L' = H + shift I, L lower triangular, computed into J (scratch until a solve starts
+  // from J = L^{-T}); false when a pivot is <= thr (or not finite).
   static bool cholesky(Workspace& w, Scalar shift, Scalar thr) {
     const int n = w.n;
-    w.L.setZero();
+    Mat& L = w.J;
+    L.setZero();
     for (int j = 0; j < n; ++j) {
-      Scalar d = w.H(j, j) + shift;
-      for (int k = 0; k < j; ++k) d -= w.L(j, k) * w.L(j, k);
+      Scalar d = w.HLt(j, j) + shift;
+      for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
       if (!(d > thr) || !std::isfinite(d)) return false;
       const Scalar ljj = std::sqrt(d);
-      w.L(j, j) = ljj;
+      L(j, j) = ljj;
       for (int i = j + 1; i < n; ++i) {
-        Scalar v = w.H(i, j);
-        for (int k = 0; k < j; ++k) v -= w.L(i, k) * w.L(j, k);
-        w.L(i, j) = v / ljj;
+        Scalar v = w.HLt(i, j);
+        for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+        L(i, j) = v / ljj;
       }
     }
     return true;
+  }
+  // (H x)_i, summed over j = 0..n-1; H(i, j) is HLt(i, j) on and below the diagonal,
+  // HLt(j, i) above.
+  static Scalar h_row_x(const Workspace& w, int i) {
+    Scalar hx = Scalar(0);
+    for (int j = 0; j <= i; ++j) hx += w.HLt(i, j) * w.x(j);
+    for (int j = i + 1; j < w.n; ++j) hx += w.HLt(j, i) * w.x(j);
+    return hx;
   }
   static void set_g0(Workspace& w) {
     for (int i = 0; i < w.n; ++i) w.g0(i) = w.g(i) - w.rho * w.xprox(i);
   }
   static bool finite(Scalar v) { return std::isfinite(v); }
-  // np = side * row, and its right-hand side b (np'x >= b).
+  // Rows r < ne + ni are stored (rows of A); row ne + ni + j is the bound on x_j, whose
+  // unit normal e_j is implicit: a'x is x_j and J'a is row j of J, both O(1) per entry.
+  static int bound_index(const Workspace& w, int r) { return r - w.ne - w.ni; }  // < 0: general
+  static Scalar row_scale(const Workspace& w, int r) { return bound_index(w, r) < 0 ? w.scale(r) : Scalar(1); }
+  // a_r'x, and mag = max_j |a_rj x_j| (the scale of the relative feasibility tests).
+  static Scalar row_x(const Workspace& w, int r, Scalar& mag) {
+    const int b = bound_index(w, r);
+    if (b >= 0) {
+      mag = std::abs(w.x(b));
+      return w.x(b);
+    }
+    Scalar ax = Scalar(0);
+    mag = Scalar(0);
+    for (int j = 0; j < w.n; ++j) {
+      const Scalar t = w.A(r, j) * w.x(j);
+      ax += t;
+      mag = std::max(mag, std::abs(t));
+    }
+    return ax;
+  }
+  // np = side * row (general rows; a bound's is side * e_j), and its right-hand side b (np'x >= b).
   static Scalar load_normal(Workspace& w, int row, int sd) {
-    for (int j = 0; j < w.n; ++j) w.np(j) = Scalar(sd) * w.A(row, j);
+    if (bound_index(w, row) < 0)
+      for (int j = 0; j < w.n; ++j) w.np(j) = Scalar(sd) * w.A(row, j);
     return sd > 0 ? w.lo(row) : -w.hi(row);
   }
-  // d = J' np; returns |d2| / |d| where d2 = d(q:n).
-  static Scalar compute_d(Workspace& w) {
-    const int n = w.n;
+  // np'x for the normal of load_normal(row, sd), added to acc.
+  static Scalar add_np_x(const Workspace& w, int row, int sd, Scalar acc) {
+    const int b = bound_index(w, row);
+    if (b >= 0) return acc + Scalar(sd) * w.x(b);
+    for (int i = 0; i < w.n; ++i) acc += w.np(i) * w.x(i);
+    return acc;
+  }
+  // d = J' np (after load_normal(row, sd)); returns |d2| / |d| where d2 = d(q:n).
+  static Scalar compute_d(Workspace& w, int row, int sd) {
+    const int n = w.n, b = bound_index(w, row);
     Scalar all = Scalar(0), tail = Scalar(0);
     for (int k = 0; k < n; ++k) {
       Scalar v = Scalar(0);
-      for (int i = 0; i < n; ++i) v += w.J(i, k) * w.np(i);
+      if (b >= 0) {
+        v = Scalar(sd) * w.J(b, k);
+      } else {
+        for (int i = 0; i < n; ++i) v += w.J(i, k) * w.np(i);
+      }
       w.d(k) = v;
       all += v * v;
       if (k >= w.q) tail += v * v;
@@ -332,12 +374,13 @@ class QpSolver {
   }
   static bool try_add(Workspace& w, const Settings& s, int row, int sd, bool lock) {
     load_normal(w, row, sd);
-    if (w.q >= w.n || compute_d(w) <= s.dep_tol) return false;
+    if (w.q >= w.n || compute_d(w, row, sd) <= s.dep_tol) return false;
     add_active(w, row, sd, lock, Scalar(0));
     return true;
   }
   static Status init_working_set(Workspace& w, const ActiveSet* warm, const Settings& s) {
-    w.J = w.Linv_t;
+    for (int c = 0; c < w.n; ++c)  // J = L^{-T}: strict upper triangle of HLt, Linv_diag
+      for (int i = 0; i < w.n; ++i) w.J(i, c) = i < c ? w.HLt(i, c) : i == c ? w.Linv_diag(c) : Scalar(0);
     w.R.setZero();
     w.q = 0;
     w.state.fill(0);
@@ -355,11 +398,8 @@ class QpSolver {
     w.g0 = w.z;
     for (int r = 0; r < w.nc; ++r) {
       if (w.state[r] != 3) continue;
-      Scalar ax = Scalar(0), mag = Scalar(0);
-      for (int j = 0; j < w.n; ++j) {
-        ax += w.A(r, j) * w.x(j);
-        mag = std::max(mag, std::abs(w.A(r, j) * w.x(j)));
-      }
+      Scalar mag;
+      const Scalar ax = row_x(w, r, mag);
       if (std::abs(ax - w.lo(r)) > Scalar(100) * s.feas_tol * (Scalar(1) + std::max(std::abs(w.lo(r)), mag)))
         return Status::infeasible;
       w.state[r] = 4;
@@ -390,6 +430,7 @@ class QpSolver {
       for (int i = 0; i < n; ++i) jg += w.J(i, k) * w.g0(i);
       w.r(k) = jg;  // J' g0
     }
+    // x = J1 y1 - J2 J2' g0, by columns of J (contiguous; same summation order per x_i).
     for (int i = 0; i < n; ++i) {
       Scalar v = Scalar(0);
       for (int k = 0; k < q; ++k) v += w.J(i, k) * w.y(k);
@@ -434,12 +475,8 @@ class QpSolver {
         if (st == 1 || st == -1 || st == 2 || st == 4) continue;
         const Scalar lo = w.lo(r), hi = w.hi(r);
         if (!finite(lo) && !finite(hi)) continue;
-        Scalar ax = Scalar(0), mag = Scalar(0);
-        for (int j = 0; j < n; ++j) {
-          const Scalar t = w.A(r, j) * w.x(j);
-          ax += t;
-          mag = std::max(mag, std::abs(t));
-        }
+        Scalar mag;
+        const Scalar ax = row_x(w, r, mag);
         if (finite(lo)) {
           const Scalar v = lo - ax;
           if (v > s.feas_tol * (Scalar(1) + std::max(std::abs(lo), mag)) && v > best) {
@@ -462,7 +499,7 @@ class QpSolver {
       while (true) {
         if (w.iterations >= s.max_iter) return Status::iteration_limit;
         const Scalar bp = load_normal(w, p, ps);
-        const Scalar dep = compute_d(w);
+        const Scalar dep = compute_d(w, p, ps);
         const int q = w.q;
         Scalar zn = Scalar(0);  // z'np = |d2|^2
         for (int i = 0; i < n; ++i) {
@@ -494,8 +531,7 @@ class QpSolver {
           drop_active(w, l);
           continue;
         }
-        Scalar sp = -bp;
-        for (int i = 0; i < n; ++i) sp += w.np(i) * w.x(i);
+        const Scalar sp = add_np_x(w, p, ps, -bp);
         Scalar t2 = -sp / zn;
         if (!(t2 > Scalar(0))) t2 = Scalar(0);
         if (!finite(t2)) return Status::numerical_failure;
@@ -523,7 +559,7 @@ class QpSolver {
     res.active.clear();
     for (int j = 0; j < w.q; ++j) {
       const int row = w.act[j];
-      const Scalar val = -w.u(j) * Scalar(w.side[j]) / w.scale(row);
+      const Scalar val = -w.u(j) * Scalar(w.side[j]) / row_scale(w, row);
       const bool eq_row = w.lo(row) == w.hi(row);
       if (row < w.ne) {
         res.y_eq(row) += val;
@@ -537,20 +573,21 @@ class QpSolver {
       }
     }
     Scalar obj = Scalar(0);
-    for (int i = 0; i < n; ++i) {
-      Scalar hx = Scalar(0);
-      for (int j = 0; j < n; ++j) hx += w.H(i, j) * w.x(j);
-      obj += w.x(i) * (Scalar(0.5) * hx + w.g(i));
-    }
+    for (int i = 0; i < n; ++i) obj += w.x(i) * (Scalar(0.5) * h_row_x(w, i) + w.g(i));
     res.objective = obj;
     Scalar viol = Scalar(0);
     for (int r = 0; r < w.nc; ++r) {
+      const int b = bound_index(w, r);
       Scalar ax = Scalar(0);
-      for (int j = 0; j < n; ++j) ax += w.A(r, j) * w.x(j);
+      if (b >= 0) {
+        ax = w.x(b);
+      } else {
+        for (int j = 0; j < n; ++j) ax += w.A(r, j) * w.x(j);
+      }
       Scalar v = Scalar(0);
       if (finite(w.lo(r))) v = std::max(v, w.lo(r) - ax);
       if (finite(w.hi(r))) v = std::max(v, ax - w.hi(r));
-      viol = std::max(viol, v * w.scale(r));
+      viol = std::max(viol, v * row_scale(w, r));
     }
     res.max_violation = viol;
     return st;

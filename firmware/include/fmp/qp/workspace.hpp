@@ -9,26 +9,31 @@ namespace fmp {
 
 template <typename Scalar, int NV, int NE, int NI>
 struct QpWorkspace {
-  static constexpr int NC = NE + NI + NV;  // all rows: equalities, general rows, bounds
+  static constexpr int NR = NE + NI;       // stored rows: equalities, general rows
+  static constexpr int NC = NE + NI + NV;  // all rows; row NR + j is the bound on x_j (unit row, not stored)
   using Vec = Eigen::Matrix<Scalar, NV, 1>;
   using Mat = Eigen::Matrix<Scalar, NV, NV>;
 
-  // Problem data after setup (rows normalised to unit length; bounds are unit rows).
+  // Problem data after setup (rows normalised to unit length).
   int n = 0, ne = 0, ni = 0, nc = 0;
-  Mat H = Mat::Zero();
+  // H is symmetric and, once factored, only needed for the objective and the proximal
+  // stopping test, so it shares one matrix with the upper triangular L^{-T} (the starting J):
+  // lower triangle with the diagonal = H; strict upper triangle = L^{-T}, whose diagonal
+  // is Linv_diag.
+  Mat HLt = Mat::Zero();
+  Vec Linv_diag = Vec::Zero();
   Vec g = Vec::Zero();
-  Eigen::Matrix<Scalar, NC, NV> A = Eigen::Matrix<Scalar, NC, NV>::Zero();
+  Eigen::Matrix<Scalar, NR, NV> A = Eigen::Matrix<Scalar, NR, NV>::Zero();  // general rows only
   Eigen::Matrix<Scalar, NC, 1> lo = Eigen::Matrix<Scalar, NC, 1>::Zero();
   Eigen::Matrix<Scalar, NC, 1> hi = Eigen::Matrix<Scalar, NC, 1>::Zero();
-  Eigen::Matrix<Scalar, NC, 1> scale = Eigen::Matrix<Scalar, NC, 1>::Ones();  // row norms
+  Eigen::Matrix<Scalar, NR, 1> scale = Eigen::Matrix<Scalar, NR, 1>::Ones();  // row norms (bounds: 1)
   bool ready = false;       // setup succeeded
   bool trivially_infeasible = false;  // some l > u
   Scalar rho = Scalar(0);   // proximal weight (0: H positive definite, single solve)
 
   // Factors of the Goldfarb-Idnani method: G = H + rho I = L L', J = L^{-T} Q, and R upper
-  // triangular with J' N = [R; 0] for the active normals N.
-  Mat L = Mat::Zero();
-  Mat Linv_t = Mat::Zero();  // L^{-T}, the starting J
+  // triangular with J' N = [R; 0] for the active normals N. (setup computes L in J as
+  // scratch; only L^{-T} is kept.)
   Mat J = Mat::Zero();
   Mat R = Mat::Zero();
   int q = 0;                           // active count

@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 #include "fmp/clock.hpp"
 #include "fmp/qp.hpp"
@@ -32,13 +34,13 @@ template <typename Scalar, int NX, int NE, int NI>
 struct SqpWorkspace {
   static constexpr int NXE = NX + 2 * NE + NI;  // elastic QP: d, p, n, t
   using Vec = Eigen::Matrix<Scalar, NX, 1>;
-  using Qp = QpSolver<Scalar, NX, NE, NI>;
+  // One QP solver of the elastic size serves both subproblems (the regular one uses its
+  // leading NX variables): they never run at the same time, and the QP's storage is most of
+  // the workspace. Each keeps its own result (and so its own warm-start active set).
   using QpE = QpSolver<Scalar, NXE, NE, NI>;
-  typename Qp::Problem qp_problem{};
-  typename Qp::Workspace qp{};
-  typename Qp::Result qp_result{};
-  typename QpE::Problem eqp_problem{};
-  typename QpE::Workspace eqp{};
+  typename QpE::Problem qp_problem{};
+  typename QpE::Workspace qp{};
+  typename QpE::Result qp_result{};
   typename QpE::Result eqp_result{};
   NlpEvaluation<Scalar, NX, NE, NI> ev{}, trial{};
   Eigen::Matrix<Scalar, NX, NX> B = Eigen::Matrix<Scalar, NX, NX>::Identity();
@@ -48,6 +50,19 @@ struct SqpWorkspace {
   Eigen::Matrix<Scalar, NI, 1> lI = Eigen::Matrix<Scalar, NI, 1>::Zero();
   Vec z = Vec::Zero();
 };
+
+namespace sqp_detail {
+// Does Problem provide hessian(x, lambda_E, lambda_I, H)?
+template <class P, class = void>
+struct has_hessian : std::false_type {};
+template <class P>
+struct has_hessian<P, std::void_t<decltype(std::declval<const P&>().hessian(
+                          std::declval<const Eigen::Matrix<typename P::Scalar, P::NX, 1>&>(),
+                          std::declval<const Eigen::Matrix<typename P::Scalar, P::NE, 1>&>(),
+                          std::declval<const Eigen::Matrix<typename P::Scalar, P::NI, 1>&>(),
+                          std::declval<Eigen::Matrix<typename P::Scalar, P::NX, P::NX>&>()))>>
+    : std::true_type {};
+}  // namespace sqp_detail
 
 template <typename Problem>
 class SqpSolver {
@@ -66,6 +81,8 @@ class SqpSolver {
                       Result& res, const Clock& clock = Clock{}) {
     res = Result{};
     if (validate(set) != Status::solved) return res.status = Status::bad_settings;
+    const bool exact = set.hessian == SqpHessian::exact;
+    if (exact && !sqp_detail::has_hessian<Problem>::value) return res.status = Status::bad_settings;
     const std::uint64_t t0 = clock.now_us();
     prob.bounds(w.xl, w.xu);
     for (int i = 0; i < NX; ++i) {
@@ -99,6 +116,7 @@ class SqpSolver {
     w.eqp_result.active.clear();
     int elastic_its = 0;
     bool warm_qp = false;
+    bool identity_step = false;   // exact Hessian: after a failed line search, one step with B = I
     int elastic_run = 0;          // consecutive elastic iterations
     Scalar run_viol = Scalar(0);  // l1 violation when the current elastic run started
     for (int it = 0;; ++it) {
@@ -110,6 +128,14 @@ class SqpSolver {
       if (it >= set.max_iter) return finish(w, res, Status::iteration_limit, it, elastic_its);
       if (set.time_budget_us > 0 && clock.now_us() - t0 >= set.time_budget_us)
         return finish(w, res, Status::time_limit, it, elastic_its);
+      if (exact) {
+        if (identity_step) {
+          w.B.setIdentity();
+          identity_step = false;
+        } else if (!exact_hessian(prob, w)) {
+          return finish(w, res, Status::numerical_failure, it, elastic_its);
+        }
+      }
       // ---- QP subproblem ----
       const Scalar viol = violation_l1(w.ev);
       Scalar lin_viol = Scalar(0);  // linearised l1 violation at d
@@ -121,10 +147,10 @@ class SqpSolver {
       if (qs == Status::solved && Scalar(1.5) * qp_max_multiplier(w) > set.penalty_max) qs = Status::infeasible;
       if (qs == Status::solved) {
         elastic_run = 0;
-        w.d = w.qp_result.x;
+        w.d = w.qp_result.x.template head<NX>();
         w.lE = -w.qp_result.y_eq;
         w.lI = (-w.qp_result.y_in).cwiseMax(Scalar(0));
-        w.z = -w.qp_result.y_bound;
+        w.z = -w.qp_result.y_bound.template head<NX>();
         nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w) + set.tol_opt), set.penalty_max);
       } else {
         // Elastic mode. First: can the linearised violation be reduced at all?
@@ -143,8 +169,10 @@ class SqpSolver {
         qs = solve_elastic(w, set, Scalar(1), false);
         if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
         const Scalar best_reduction = viol - slack_sum(w);
-        if (std::sqrt(Scalar(2) * std::max(best_reduction, Scalar(0))) <= set.tol_opt * std::max(Scalar(1), viol) &&
-            viol > set.tol_feas) {
+        const bool stationary_violation =
+            std::sqrt(Scalar(2) * std::max(best_reduction, Scalar(0))) <= set.tol_opt * std::max(Scalar(1), viol) ||
+            best_reduction <= set.tol_infeasible * viol;
+        if (stationary_violation && viol > set.tol_feas) {
           return finish(w, res, Status::infeasible, it, elastic_its);
         }
         // Then with the objective; raise nu until the step achieves a fair share of it.
@@ -186,7 +214,11 @@ class SqpSolver {
       }
       Scalar alpha = Scalar(1);
       bool accepted = false;
+      const Scalar min_step = Scalar(10) * eps() * (Scalar(1) + w.x.template lpNorm<Eigen::Infinity>());
       for (int bt = 0; bt < set.max_backtracks; ++bt) {
+        // A step that rounds back to x is no step: "accepting" it (phi == phi0 passes the
+        // Armijo test) would repeat the same iteration until max_iter (seen in float).
+        if (alpha * dn <= min_step) break;
         for (int i = 0; i < NX; ++i) w.xt(i) = std::min(std::max(w.x(i) + alpha * w.d(i), w.xl(i)), w.xu(i));
         if (evaluate(prob, w.xt, w.trial)) {
           const Scalar phi = wf * w.trial.f + wv * violation_l1(w.trial);
@@ -210,6 +242,7 @@ class SqpSolver {
         }
         w.B.setIdentity();
         scale_first = true;
+        identity_step = exact;
         continue;
       }
       // ---- damped BFGS on grad L with the new multipliers ----
@@ -218,7 +251,7 @@ class SqpSolver {
       w.y = w.gl;
       w.x = w.xt;
       w.ev = w.trial;
-      bfgs_update(w, scale_first);
+      if (!exact) bfgs_update(w, scale_first);
     }
   }
 
@@ -235,6 +268,18 @@ class SqpSolver {
   static Scalar inf() { return std::numeric_limits<Scalar>::infinity(); }
   static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
 
+  template <class P = Problem>
+  static bool exact_hessian(const P& prob, Workspace& w) {
+    if constexpr (sqp_detail::has_hessian<P>::value) {
+      if (!prob.hessian(w.x, w.lE, w.lI, w.B) || !w.B.allFinite()) return false;
+      w.B = Scalar(0.5) * (w.B + w.B.transpose());
+      return true;
+    } else {
+      static_cast<void>(prob);
+      static_cast<void>(w);
+      return false;
+    }
+  }
   static bool evaluate(const Problem& prob, const Vec& x, Eval& e) {
     if (!prob.evaluate(x, e)) return false;
     return std::isfinite(e.f) && e.grad.allFinite() && e.cE.allFinite() && e.JE.allFinite() &&
@@ -296,29 +341,29 @@ class SqpSolver {
            violation_inf(w, w.ev) <= set.tol_feas;
   }
   static Status solve_qp(Workspace& w, const Settings& set, bool warm) {
-    auto& p = w.qp_problem;
+    auto& p = w.qp_problem;  // only the leading NX columns are read
     p.n = NX;
     p.ne = NE;
     p.ni = NI;
-    p.H = w.B;
-    p.g = w.ev.grad;
-    p.A_eq = w.ev.JE;
+    p.H.template topLeftCorner<NX, NX>() = w.B;
+    p.g.template head<NX>() = w.ev.grad;
+    p.A_eq.template leftCols<NX>() = w.ev.JE;
     p.b_eq = -w.ev.cE;
-    p.C = w.ev.JI;
+    p.C.template leftCols<NX>() = w.ev.JI;
     p.l = -w.ev.cI;
     p.u.setConstant(inf());
-    p.xl = w.xl - w.x;
-    p.xu = w.xu - w.x;
-    using Qp = typename Workspace::Qp;
-    Status st = Qp::setup(w.qp, p, set.qp);
+    p.xl.template head<NX>() = w.xl - w.x;
+    p.xu.template head<NX>() = w.xu - w.x;
+    using QpE = typename Workspace::QpE;
+    Status st = QpE::setup(w.qp, p, set.qp);
     if (st != Status::solved) return st;
     const auto active = w.qp_result.active;
-    return Qp::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr);
+    return QpE::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr);
   }
   // Elastic QP. with_objective = false: pure feasibility (grad term dropped).
   static Status solve_elastic(Workspace& w, const Settings& set, Scalar weight, bool with_objective) {
     constexpr int NXE = Workspace::NXE;
-    auto& p = w.eqp_problem;
+    auto& p = w.qp_problem;
     p.n = NXE;
     p.ne = NE;
     p.ni = NI;
@@ -357,10 +402,10 @@ class SqpSolver {
       p.xu(i) = inf();
     }
     using QpE = typename Workspace::QpE;
-    Status st = QpE::setup(w.eqp, p, set.qp);
+    Status st = QpE::setup(w.qp, p, set.qp);
     if (st != Status::solved) return st;
     const auto active = w.eqp_result.active;
-    return QpE::solve(w.eqp, set.qp, w.eqp_result, &active);
+    return QpE::solve(w.qp, set.qp, w.eqp_result, &active);
   }
   static Scalar slack_sum(const Workspace& w) {
     Scalar s = Scalar(0);

@@ -9,6 +9,11 @@
 //     // f, grad f, c_E(x) (= 0), J_E, c_I(x) (>= 0, the Hock-Schittkowski sign), J_I.
 //     // Return false if x cannot be evaluated.
 //     bool evaluate(const Eigen::Matrix<Scalar, NX, 1>& x, fmp::NlpEvaluation<Scalar, NX, NE, NI>& e) const;
+//     // Optional (SqpSettings::hessian = SqpHessian::exact): a symmetric positive definite
+//     // model of the Lagrangian Hessian grad^2 (f - lambda_E'c_E - lambda_I'c_I) at x, e.g. the
+//     // exact one with its negative curvature removed. Return false if it cannot be evaluated.
+//     bool hessian(const Eigen::Matrix<Scalar, NX, 1>& x, const Eigen::Matrix<Scalar, NE, 1>& lambda_E,
+//                  const Eigen::Matrix<Scalar, NI, 1>& lambda_I, Eigen::Matrix<Scalar, NX, NX>& H) const;
 //   };
 // Multiplier convention: grad f = J_E' lambda_E + J_I' lambda_I + z, lambda_I >= 0, z >= 0 at
 // an active lower bound and <= 0 at an active upper bound.
@@ -33,10 +38,15 @@ struct NlpEvaluation {
   Eigen::Matrix<Scalar, NI, NX> JI = Eigen::Matrix<Scalar, NI, NX>::Zero();
 };
 
+// Where the QP's Hessian comes from: a damped BFGS approximation (any problem), or the
+// problem's own hessian() (second derivatives; far fewer iterations where they are cheap).
+enum class SqpHessian : std::uint8_t { bfgs = 0, exact = 1 };
+
 template <typename Scalar>
 struct SqpSettings {
   static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
   int max_iter = 200;  // SQP iterations (QP solves + line search)
+  SqpHessian hessian = SqpHessian::bfgs;
   // Stationarity and complementarity, relative to max(1, |multipliers|_inf).
   // double: ~1.5e-8, float: ~3.5e-4.
   Scalar tol_opt = std::sqrt(eps());
@@ -53,6 +63,10 @@ struct SqpSettings {
   // violation fell by less than the fraction stall_reduction in total, the point is taken as
   // a (local) least-violation point and the problem is declared Status::infeasible.
   // stall_iters = 0 disables the test.
+  // Elastic mode also declares Status::infeasible when the best linearised reduction of the
+  // l1 violation is at most tol_infeasible times the violation (a stationary point of the
+  // violation to that relative accuracy).
+  Scalar tol_infeasible = Scalar(1e-6);
   int stall_iters = 6;
   Scalar stall_reduction = Scalar(0.02);
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
@@ -61,7 +75,9 @@ struct SqpSettings {
 template <typename Scalar>
 Status validate(const SqpSettings<Scalar>& s) {
   if (s.max_iter < 1 || s.max_backtracks < 1 || s.stall_iters < 0) return Status::bad_settings;
+  if (s.hessian != SqpHessian::bfgs && s.hessian != SqpHessian::exact) return Status::bad_settings;
   if (!(s.stall_reduction >= Scalar(0) && s.stall_reduction < Scalar(1))) return Status::bad_settings;
+  if (!(s.tol_infeasible >= Scalar(0) && s.tol_infeasible < Scalar(1))) return Status::bad_settings;
   if (!qp_finite_positive(s.tol_opt) || !qp_finite_positive(s.tol_feas)) return Status::bad_settings;
   if (!qp_finite_positive(s.penalty_init) || !qp_finite_positive(s.penalty_max) ||
       s.penalty_init > s.penalty_max)

@@ -40,23 +40,38 @@ function(fmp_cortex_m_image target)
     COMMENT "no-heap check: ${target}" VERBATIM)
 endfunction()
 
-# fmp_cortex_m_size_report(<image target> [NAME <custom target>] [WEIGHTS_REGEX <re>])
+# fmp_cortex_m_size_report(<image target> [NAME <custom target>] [WEIGHTS_REGEX <re>]
+#                           [POST_BUILD])
 # adds a custom target (default <image>_size) that prints text/data/bss, flash and RAM
 # against the budgets (FMP_FLASH_BUDGET, FMP_RAM_BUDGET), the weights separately and the
-# stack high-water mark of one run under QEMU.
+# stack high-water mark of one run under QEMU (cmake/fmp_size_report.cmake); the report is
+# also written to <image dir>/<image>.size.txt.
+# POST_BUILD: also print the static part (no QEMU run: the reserved stack stands in for the
+# high-water mark) after every link of the image, into <image>.size-static.txt.
+# The enforcing form (fails over budget) is a ctest: see tests/cross/cortex_m_tests.cmake.
 set(FMP_FLASH_BUDGET 262144 CACHE STRING "Flash budget of the planner image (bytes)")
 set(FMP_RAM_BUDGET 65536 CACHE STRING "RAM budget (static + stack) of the planner image (bytes)")
+set(FMP_CORTEX_M_QEMU "qemu-system-arm|-M|mps2-an500|-nographic|-monitor|none|-serial|none"
+    CACHE INTERNAL "qemu-system-arm command line for the size reports ('|'-separated)")
 function(fmp_cortex_m_size_report target)
-  cmake_parse_arguments(S "" "NAME;WEIGHTS_REGEX" "" ${ARGN})
+  cmake_parse_arguments(S "POST_BUILD" "NAME;WEIGHTS_REGEX" "" ${ARGN})
   if(NOT S_NAME)
     set(S_NAME ${target}_size)
   endif()
-  set(qemu qemu-system-arm|-M|mps2-an500|-nographic|-monitor|none|-serial|none)
+  set(common -DELF=$<TARGET_FILE:${target}> -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
+             "-DWEIGHTS_REGEX=${S_WEIGHTS_REGEX}"
+             -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET})
   add_custom_target(${S_NAME}
-    COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${target}> -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
-            -DQEMU=${qemu} "-DWEIGHTS_REGEX=${S_WEIGHTS_REGEX}"
-            -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET}
+    COMMAND ${CMAKE_COMMAND} ${common} -DQEMU=${FMP_CORTEX_M_QEMU}
+            -DOUT=$<TARGET_FILE_DIR:${target}>/${target}.size.txt
             -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake
     DEPENDS ${target} VERBATIM USES_TERMINAL
     COMMENT "size report: ${target}")
+  if(S_POST_BUILD)
+    add_custom_command(TARGET ${target} POST_BUILD
+      COMMAND ${CMAKE_COMMAND} ${common} -DTOP=8
+              -DOUT=$<TARGET_FILE_DIR:${target}>/${target}.size-static.txt
+              -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake
+      COMMENT "size report (static): ${target}" VERBATIM)
+  endif()
 endfunction()

@@ -58,6 +58,10 @@ class Line {
   }
 
   // Scientific, `digits` digits after the point: 1.234567e-05.
+  // Normalised by repeated scaling by 10 (cold code, at most ~330 steps), not log10/pow:
+  // those would link newlib's double log/pow and their tables (~11 KB of flash) into every
+  // image for a few log lines. Each step rounds once; the printed digits are exact to
+  // ~1e-13 relative, far beyond the 9 digits printed anywhere.
   __attribute__((noinline)) Line& sci(double v, int digits = 6) noexcept {
     if (special(v)) return *this;
     if (v < 0) {
@@ -66,9 +70,14 @@ class Line {
     }
     int e = 0;
     if (v != 0.0) {
-      e = static_cast<int>(std::floor(std::log10(v)));
-      v /= std::pow(10.0, e);
-      if (v >= 10.0) {
+      while (v >= 1e16) { v *= 1e-16; e += 16; }
+      while (v < 1e-16) { v *= 1e16; e -= 16; }
+      while (v >= 10.0) { v /= 10.0; ++e; }
+      while (v < 1.0) { v *= 10.0; --e; }
+      // Rounding to `digits` may carry into a tenth digit (9.9999999 -> 10.000000).
+      double scale = 1.0;
+      for (int i = 0; i < digits; ++i) scale *= 10.0;
+      if (v * scale + 0.5 >= 10.0 * scale) {
         v /= 10.0;
         ++e;
       }
@@ -77,7 +86,7 @@ class Line {
     put('e');
     put(e < 0 ? '-' : '+');
     const int ae = e < 0 ? -e : e;
-    pad_unsigned(static_cast<std::uint64_t>(ae), 2);
+    pad_unsigned(static_cast<std::uint64_t>(ae), ae >= 100 ? 3 : 2);
     return *this;
   }
 

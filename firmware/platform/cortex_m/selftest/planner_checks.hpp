@@ -1,0 +1,125 @@
+// The planner's checks and measurements on the target, shared by the self-test image
+// (checks_planner.cpp: N = 3, 4, float and double, planners on the stack) and the
+// planner-only image (planner_image/: float N = 4, one static planner).
+// The caller owns the planner object, so each image decides where it lives (and hence
+// whether it shows in .bss or in the stack high-water mark).
+#pragma once
+#include "selftest.hpp"
+
+#if __has_include("fmp/footstep_planner.hpp")
+#include <cmath>
+
+#include "fmp/footstep_planner.hpp"
+
+namespace fmp::selftest {
+
+struct PlannerTask {
+  double y0, xd0, y_goal, xd_goal;
+};
+// Start (y, xd) -> goal (y, xd), inside the state box.
+inline constexpr PlannerTask kPlannerTasks[] = {
+    {1.0, 0.2, 1.1, 0.6},   // the documented example: speed up and rise
+    {1.0, 0.5, 1.0, 0.5},   // hold a running gait
+    {1.05, 0.6, 0.95, 0.1}, // slow down and drop
+};
+inline constexpr int kPlannerTaskCount = static_cast<int>(sizeof kPlannerTasks / sizeof kPlannerTasks[0]);
+
+// Formerly a known defect, float N = 4: one task ended at the iteration limit because the
+// line search "accepted" a step that rounded back to x (phi == phi0 meets the Armijo test),
+// repeating the same iteration until max_iter. The SQP now treats such a step as a failed
+// search (fmp/sqp/solver.hpp). The checks allow this many unsolved tasks (with a defined
+// verdict and finite outputs): none.
+inline constexpr int kFloatN4Unsolved = 0;
+
+// One line per plan: status, iterations, final state, min margin, violation, first action.
+template <typename T, int N>
+void print_plan(const char* what, int task, const Plan<T, N>& plan) {
+  cortex_m::Line line;
+  line << "    " << what << " task " << task << ": " << to_string(plan.status) << ", " << plan.iterations
+       << " it, s_N (";
+  line.fixed(static_cast<double>(plan.states(0, N)), 4) << ", ";
+  line.fixed(static_cast<double>(plan.states(1, N)), 4) << "), min M ";
+  line.fixed(static_cast<double>(plan.min_margin), 4) << ", viol ";
+  line.sci(static_cast<double>(plan.max_violation), 1) << ", a_0 (";
+  line.fixed(static_cast<double>(plan.actions(0, 0)), 4) << ", ";
+  line.fixed(static_cast<double>(plan.actions(1, 0)), 4) << ")";
+  line.flush();
+}
+
+// The fixed tasks on `planner` (default settings: margin on, state objective): status, the
+// constraints at the solution, states in the box.
+// allowed_unsolved: the number of tasks that may end unsolved with a defined verdict
+// (iteration_limit or infeasible) and finite outputs; every other task must be solved.
+template <typename T, int N>
+void check_planner(Checker& c, FootstepPlanner<T, N>& planner, int allowed_unsolved = 0) {
+  using Planner = FootstepPlanner<T, N>;
+  PlannerSettings<T> settings;
+  c.status(planner.setup(settings), Status::solved, "setup");
+  const double tol = sizeof(T) == 8 ? 1e-6 : 2e-3;
+  int unsolved = 0;
+  for (int k = 0; k < kPlannerTaskCount; ++k) {
+    const PlannerTask& task = kPlannerTasks[k];
+    Plan<T, N> plan;
+    const typename Planner::Vec2 s0(static_cast<T>(task.y0), static_cast<T>(task.xd0));
+    const typename Planner::Vec2 goal(static_cast<T>(task.y_goal), static_cast<T>(task.xd_goal));
+    const Status st = planner.plan(s0, goal, plan);
+    print_plan("plan", k, plan);
+    if (st != Status::solved && unsolved < allowed_unsolved) {
+      ++unsolved;
+      c.expect(st == Status::iteration_limit || st == Status::infeasible, "a defined verdict");
+      c.expect(plan.states.allFinite() && plan.actions.allFinite(), "finite outputs");
+      cortex_m::Line line;
+      line << "    allowed unsolved: " << to_string(st) << " after " << plan.iterations << " iterations";
+      line.flush();
+      continue;
+    }
+    if (!c.status(st, Status::solved, "plan")) continue;
+    c.near(static_cast<double>(plan.states(0, N)), task.y_goal, tol, "final y = goal");
+    c.near(static_cast<double>(plan.states(1, N)), task.xd_goal, tol, "final xd = goal");
+    c.expect(static_cast<double>(plan.max_violation) <= tol, "max violation");
+    c.expect(static_cast<double>(plan.min_margin) >= static_cast<double>(settings.epsilon) - tol,
+             "margin >= epsilon");
+    for (int n = 1; n <= N; ++n) {
+      c.expect(HopperBox<double>::contains_state(static_cast<double>(plan.states(0, n)),
+                                                 static_cast<double>(plan.states(1, n))),
+               "states in the box");
+    }
+  }
+}
+
+// Instructions per cold plan() and warm replan() (from the plan's s_1, same goal) for the
+// first `tasks` tasks. Prints the count against `target` instructions (0: no target) as a
+// note; the count is reported, not checked.
+template <typename T, int N>
+void measure_planner(Meter& m, FootstepPlanner<T, N>& planner, int tasks = 1,
+                     std::uint64_t target = 0) {
+  using Planner = FootstepPlanner<T, N>;
+  PlannerSettings<T> settings;
+  planner.setup(settings);
+  for (int k = 0; k < tasks && k < kPlannerTaskCount; ++k) {
+    const PlannerTask& task = kPlannerTasks[k];
+    Plan<T, N> plan;
+    const typename Planner::Vec2 s0(static_cast<T>(task.y0), static_cast<T>(task.xd0));
+    const typename Planner::Vec2 goal(static_cast<T>(task.y_goal), static_cast<T>(task.xd_goal));
+    Status st = Status::numerical_failure;
+    static constexpr const char* kCold[] = {"plan (cold), task 0", "plan (cold), task 1", "plan (cold), task 2"};
+    static constexpr const char* kWarm[] = {"replan (warm), task 0", "replan (warm), task 1", "replan (warm), task 2"};
+    static_assert(sizeof kCold / sizeof kCold[0] == kPlannerTaskCount, "one label per task");
+    const std::uint64_t cold = m.measure(kCold[k], [&] { st = planner.plan(s0, goal, plan); });
+    keep(plan);
+    cortex_m::Line line;
+    line << "    " << to_string(st) << ", " << plan.iterations << " SQP iterations, sizeof(planner) "
+         << static_cast<unsigned>(sizeof(planner)) << " B";
+    if (target > 0 && cold > 0) line << "; target " << target << ": " << (cold <= target ? "within" : "OVER");
+    line.flush();
+    const typename Planner::Vec2 s1 = plan.states.col(1);
+    const std::uint64_t warm = m.measure(kWarm[k], [&] { st = planner.replan(s1, goal, plan); });
+    keep(plan);
+    line << "    " << to_string(st) << ", " << plan.iterations << " SQP iterations";
+    if (target > 0 && warm > 0) line << "; target " << target << ": " << (warm <= target ? "within" : "OVER");
+    line.flush();
+  }
+}
+
+}  // namespace fmp::selftest
+#endif
