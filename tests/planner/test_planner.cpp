@@ -6,6 +6,8 @@
 #include <limits>
 #include <memory>
 
+#include <Eigen/Eigenvalues>
+
 #include "fmp/footstep_planner.hpp"
 
 using namespace fmp;
@@ -232,4 +234,36 @@ TEST_CASE("the exact-Hessian planner solves what BFGS solves, in fewer iteration
     bfgs_its += pb.iterations;
   }
   CHECK(exact_its < bfgs_its);
+}
+
+TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved plans", "[planner]") {
+  auto with = std::make_unique<FootstepPlanner<double, 4>>();
+  auto without = std::make_unique<FootstepPlanner<double, 4>>();
+  PlannerSettings<double> s;
+  REQUIRE(s.restart_on_infeasible);  // the default
+  REQUIRE(with->setup(s) == Status::solved);
+  s.restart_on_infeasible = false;
+  REQUIRE(without->setup(s) == Status::solved);
+  int solved_with = 0, solved_without = 0;
+  std::uint64_t state = 12345;
+  auto uniform = [&](double lo, double hi) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lo + (hi - lo) * double(state >> 11) / double(1ULL << 53);
+  };
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::Vector2d s0(uniform(0.8, 1.2), uniform(-1, 1)), goal(uniform(0.8, 1.2), uniform(-1, 1));
+    Plan<double, 4> a, b;
+    const Status sa = with->plan(s0, goal, a), sb = without->plan(s0, goal, b);
+    if (sb == Status::solved) {
+      CHECK(sa == Status::solved);  // the first attempt is the same solve
+      CHECK(a.actions.isApprox(b.actions));
+    }
+    if (sa == Status::solved) {
+      ++solved_with;
+      CHECK(a.max_violation <= 1e-8);
+      CHECK(a.min_margin >= s.epsilon - 1e-8);
+    }
+    solved_without += sb == Status::solved;
+  }
+  CHECK(solved_with >= solved_without);
 }

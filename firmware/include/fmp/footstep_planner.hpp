@@ -16,12 +16,12 @@
 //   planner.replan({...}, {...}, plan);                  // warm start, shifted by one step
 #pragma once
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
 #include "fmp/clock.hpp"
+#include "fmp/linalg/symmetric_eigen.hpp"
 #include "fmp/margin_search.hpp"
 #include "fmp/mlp.hpp"
 #include "fmp/models/failure_margin.hpp"
@@ -49,9 +49,10 @@ template <typename Scalar>
 struct PlannerSettings {
   bool margin_constraints = true;
   // M >= epsilon. The model report's threshold for 99 % precision on uniform samples is 0.005,
-  // but plans sit on the margin's edge: on 200 random N = 4 tasks, 0.005 gave 4-4.5 % invalid
-  // plans, 0.015 none at the same valid share, 0.03 none with 7-8 points fewer valid plans.
-  Scalar epsilon = Scalar(0.015);
+  // but plans sit on the margin's edge. With the exact-Hessian SQP, on the 1000 tasks of
+  // `evaluate --seed 1` (margin cells, % invalid / valid): 0.005 gave 2.2-5.1 / 53.8-55.9,
+  // 0.01 gave 0.0-0.4 / 55.1-56.8, 0.015 gave 0.0-0.1 / 52.7-55.5, 0.025 none / 46.1-50.0.
+  Scalar epsilon = Scalar(0.01);
   PlannerObjective objective = PlannerObjective::state;
   SqpSettings<Scalar> sqp = default_sqp();
   // Pre-check (margin constraints only): when the largest first-step margin found by a grid
@@ -59,6 +60,11 @@ struct PlannerSettings {
   // a_0 can satisfy the first margin row and the task is declared infeasible at once.
   // A negative value disables the pre-check.
   Scalar precheck_slack = Scalar(0.02);
+  // Cold solves only (margin constraints on): when the SQP declares the task infeasible, solve
+  // once more from FootstepPlanner::restart_guess (within what is left of the time budget).
+  // On 400 random N = 4 tasks this turned 2.5-2.75 % of the tasks from infeasible into solved,
+  // and roughly doubled the mean and tripled the 99th-percentile cold solve time.
+  bool restart_on_infeasible = true;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
@@ -198,15 +204,17 @@ struct FootstepNlp {
       W = rs.asDiagonal() * W * rs.asDiagonal();
       if (!W.allFinite()) return false;
       if (first == 0) {
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, 4, 4>> eig(W);
-        if (eig.info() != Eigen::Success) return false;
-        const Eigen::Matrix<S, 4, 1> ev = eig.eigenvalues().cwiseMax(hessian_floor);
-        H.template block<4, 4>(k0, k0) += eig.eigenvectors() * ev.asDiagonal() * eig.eigenvectors().transpose();
+        Eigen::Matrix<S, 4, 1> ev;
+        Eigen::Matrix<S, 4, 4> V;
+        symmetric_eigen<S, 4>(W, ev, V);  // unconverged is still fine: V ev V' stays PD
+        ev = ev.cwiseMax(hessian_floor);
+        H.template block<4, 4>(k0, k0) += V * ev.asDiagonal() * V.transpose();
       } else {
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<S, 2, 2>> eig(W.template block<2, 2>(2, 2));
-        if (eig.info() != Eigen::Success) return false;
-        const Eigen::Matrix<S, 2, 1> ev = eig.eigenvalues().cwiseMax(hessian_floor);
-        H.template block<2, 2>(k0, k0) += eig.eigenvectors() * ev.asDiagonal() * eig.eigenvectors().transpose();
+        Eigen::Matrix<S, 2, 1> ev;
+        Eigen::Matrix<S, 2, 2> V;
+        symmetric_eigen<S, 2>(W.template block<2, 2>(2, 2), ev, V);
+        ev = ev.cwiseMax(hessian_floor);
+        H.template block<2, 2>(k0, k0) += V * ev.asDiagonal() * V.transpose();
       }
     }
     // s_N (= the goal) feeds no network: the floor keeps its block positive definite.
@@ -326,6 +334,24 @@ class FootstepPlanner {
     return x;
   }
 
+  // The restart guess: a_0 = the largest-margin first action, s_1 = P(s_0, a_0) (clamped to
+  // the box), the later states on the line from s_1 to the goal, the heuristic's actions.
+  typename Nlp::Vec restart_guess(const Vec2& s0, const Vec2& goal, const Vec2& a0) const {
+    typename Nlp::Vec x = initial_guess(s0, goal);
+    typename Mlp<Scalar, PModel>::Input in;
+    typename Mlp<Scalar, PModel>::Output p;
+    in << s0(0), s0(1), a0(0), a0(1);
+    Vec2 s1 = x.template segment<2>(Nlp::state_index(1));
+    if (nlp_.P.evaluate(in, p) == Status::solved)
+      s1 << clamp(p(1), Box::y_min, Box::y_max), clamp(p(2), Box::xd_min, Box::xd_max);
+    x.template segment<2>(Nlp::action_index(0)) = a0;
+    for (int n = 1; n <= N; ++n) {
+      const Scalar t = N == 1 ? Scalar(1) : Scalar(n - 1) / Scalar(N - 1);
+      x.template segment<2>(Nlp::state_index(n)) = s1 + t * (goal - s1);
+    }
+    return x;
+  }
+
   std::size_t workspace_bytes() const { return sizeof(workspace_) + sizeof(result_); }
 
  private:
@@ -356,9 +382,12 @@ class FootstepPlanner {
     }
     nlp_.s0 = s0;
     nlp_.goal = goal;
+    Vec2 a0 = Vec2::Zero();
+    bool have_a0 = false;
     if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
       Scalar best = Scalar(0);
-      const Vec2 a0 = first_step_search(s0, best);
+      a0 = first_step_search(s0, best);
+      have_a0 = true;
       if (best < nlp_.epsilon - settings_.precheck_slack) return declare_infeasible(s0, goal, a0, out, clock, t0);
     }
     typename Solver::Start start;
@@ -377,7 +406,23 @@ class FootstepPlanner {
     } else {
       start.x = Nlp::to_scaled(initial_guess(s0, goal));
     }
-    const Status st = Solver::solve(nlp_, settings_.sqp, start, workspace_, result_, clock);
+    Status st = Solver::solve(nlp_, settings_.sqp, start, workspace_, result_, clock);
+    // A cold solve declared infeasible by the SQP may have met a local least-violation point:
+    // one restart from a second guess that starts with the largest-margin first action.
+    if (st == Status::infeasible && !warm && have_a0 && settings_.restart_on_infeasible) {
+      SqpSettings<Scalar> again = settings_.sqp;
+      const std::uint64_t spent = clock.now_us() - t0;
+      bool time_left = true;
+      if (again.time_budget_us > 0) {
+        time_left = spent < again.time_budget_us;
+        again.time_budget_us = time_left ? again.time_budget_us - spent : 1;
+      }
+      if (time_left) {
+        start = typename Solver::Start{};
+        start.x = Nlp::to_scaled(restart_guess(s0, goal, a0));
+        st = Solver::solve(nlp_, again, start, workspace_, result_, clock);
+      }
+    }
     has_previous_ = st == Status::solved;
     fill(result_, out);
     out.status = st;
