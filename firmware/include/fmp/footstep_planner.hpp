@@ -57,7 +57,8 @@ struct PlannerSettings {
   SqpSettings<Scalar> sqp = default_sqp();
   // Pre-check (margin constraints only): when the largest first-step margin found by a grid
   // search of the action box (fmp/margin_search.hpp) is below epsilon - precheck_slack, no
-  // a_0 can satisfy the first margin row and the task is declared infeasible at once.
+  // a_0 can satisfy the first margin row and the task is declared infeasible at once. (The
+  // start's own a_0 is tried first; if it reaches the threshold the search is skipped.)
   // A negative value disables the pre-check.
   Scalar precheck_slack = Scalar(0.02);
   // Cold solves only (margin constraints on): when the SQP declares the task infeasible, solve
@@ -382,14 +383,6 @@ class FootstepPlanner {
     }
     nlp_.s0 = s0;
     nlp_.goal = goal;
-    Vec2 a0 = Vec2::Zero();
-    bool have_a0 = false;
-    if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
-      Scalar best = Scalar(0);
-      a0 = first_step_search(s0, best);
-      have_a0 = true;
-      if (best < nlp_.epsilon - settings_.precheck_slack) return declare_infeasible(s0, goal, a0, out, clock, t0);
-    }
     typename Solver::Start start;
     if (warm && !shift) {
       start = Solver::Start::from(result_);
@@ -406,10 +399,29 @@ class FootstepPlanner {
     } else {
       start.x = Nlp::to_scaled(initial_guess(s0, goal));
     }
+    // Pre-check: some a_0 must reach M >= epsilon - precheck_slack. The start's own a_0 is
+    // tried first: when it is a witness the grid search is not needed (most feasible tasks,
+    // and nearly every warm replan).
+    Vec2 a0 = Vec2::Zero();
+    bool have_a0 = false;
+    if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
+      const Scalar threshold = nlp_.epsilon - settings_.precheck_slack;
+      const Vec2 guess_a0 = Nlp::from_scaled(start.x).template segment<2>(Nlp::action_index(0));
+      if (!(first_step_margin(s0, guess_a0) >= threshold)) {
+        Scalar best = Scalar(0);
+        a0 = first_step_search(s0, best);
+        have_a0 = true;
+        if (best < threshold) return declare_infeasible(s0, goal, a0, out, clock, t0);
+      }
+    }
     Status st = Solver::solve(nlp_, settings_.sqp, start, workspace_, result_, clock);
     // A cold solve declared infeasible by the SQP may have met a local least-violation point:
     // one restart from a second guess that starts with the largest-margin first action.
-    if (st == Status::infeasible && !warm && have_a0 && settings_.restart_on_infeasible) {
+    if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible) {
+      if (!have_a0) {
+        Scalar best = Scalar(0);
+        a0 = first_step_search(s0, best);
+      }
       SqpSettings<Scalar> again = settings_.sqp;
       const std::uint64_t spent = clock.now_us() - t0;
       bool time_left = true;
@@ -428,6 +440,14 @@ class FootstepPlanner {
     out.status = st;
     out.solve_us = clock.now_us() - t0;
     return st;
+  }
+
+  Scalar first_step_margin(const Vec2& s0, const Vec2& a) const {
+    typename Mlp<Scalar, MModel>::Input in;
+    typename Mlp<Scalar, MModel>::Output m;
+    in << s0(0), s0(1), a(0), a(1);
+    if (nlp_.M.evaluate(in, m) != Status::solved) return -std::numeric_limits<Scalar>::infinity();
+    return m(0);
   }
 
   // Largest first-step margin over the action box (grid 9 x 5, two 3 x 3 refinements: 61
