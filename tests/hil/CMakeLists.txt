@@ -52,11 +52,12 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
 # 500 kbit/s classical CAN bus, ~4000 frames/s),
   # sensor noise and pushes. The node answers a missing apex after 30 ms from the predicted
   # state; misses (the plant holds the previous action) <= 1 % of the steps. candump itself
-  # drops frames under this junk load (46-75 % of the run logged here), so the log need only
-  # hold a quarter of the run; the fault-free runs check the log in full.
+  # drops frames under this junk load, the more the busier the host (46-75 % of the run logged
+  # on a quiet machine, 24 % while a 2-core host also ran an Ipopt evaluation), so here the log
+  # need only decode and hold 5 % of the run; the fault-free runs check the log in full.
   add_test(NAME hil_faults
     COMMAND ${hil_scn} 240 ${hil_bin} ${hil_out} faults_3k
-            "--max-miss-pct 1 --min-junk-fps 2000 --min-rejected 1 --max-fall-pct 2 --min-logged-share 0.25 --models ${hil_models}"
+            "--max-miss-pct 1 --min-junk-fps 2000 --min-rejected 1 --max-fall-pct 2 --min-logged-share 0.05 --models ${hil_models}"
             --junk 0.25 --junk-procs 3 --node "--horizon 4 --margin on --budget-us 20000 --missing-timeout-ms 30"
             -- --steps 3000 --seed 2 --goal-every 20 --timeout-ms 200
                --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-ms 5
