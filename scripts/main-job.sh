@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job, end to end on its embedded defaults:
-#   1. build the host tools (Release),
+#   1. build the host tools it uses (Release),
 #   2. simulate a few hops of the aSLIP hopper (trajectory CSV + plot),
 #   3. learned models: sample, label, train, export, report (configuration "default"),
 #   4. later stages (evaluation, HIL) when their tools exist.
@@ -10,7 +10,8 @@ cd "$(dirname "$0")/.."
 OUT=${OUT:-out}
 bash scripts/install-deps.sh
 cmake --preset host >/dev/null
-cmake --build --preset host -j"$(nproc)"
+# Only the tools the job runs (the test suite builds the rest: scripts/test.sh).
+cmake --build --preset host -j"$(nproc)" --target aslip build_models evaluate planner_node hil_plant candump_decode
 BIN=build/host/bin
 mkdir -p "$OUT/demo"
 
@@ -24,9 +25,9 @@ sed -n '1,200p' "$OUT/models/report.md" | grep -E "^(Data|Weighted|Chosen|\| )" 
 
 if [ -x "$BIN/evaluate" ]; then
   echo "== 3. planning evaluation (Table I)"
-  # SQP on 1000 tasks (seconds) and, side by side, Ipopt on the first 100 (minutes).
+  # SQP on 1000 tasks (seconds) and, side by side, Ipopt on the first 50 (about 2 minutes).
   "$BIN/evaluate" --out "$OUT/eval" ${EVAL_ARGS:---tasks 1000}
-  "$BIN/evaluate" --out "$OUT/eval-vs-ipopt" --solver both --tasks 100 --ipopt-max-cpu 1 --plot off || true
+  "$BIN/evaluate" --out "$OUT/eval-vs-ipopt" --solver both --tasks 50 --ipopt-max-cpu 1 --plot off || true
 fi
 if [ -x scripts/hil-demo.sh ]; then
   echo "== 4. hardware-in-the-loop demonstration over SocketCAN"
