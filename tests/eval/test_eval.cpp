@@ -207,6 +207,7 @@ TEST_CASE("ipopt: holds the running fixed point, meets the NLP constraints, agre
   for (int n = 0; n < N; ++n) {
     x(Nlp::action_index(n)) = ip.plan.alpha[n];
     x(Nlp::action_index(n) + 1) = ip.plan.dL[n];
+    if (n + 1 == N) continue;  // s_N is the goal, not a variable
     x(Nlp::state_index(n + 1)) = ip.plan.y[n + 1];
     x(Nlp::state_index(n + 1) + 1) = ip.plan.xd[n + 1];
   }

@@ -127,6 +127,9 @@ TEST_CASE("bad input and bad settings give a status and defined outputs", "[plan
   s.sqp.max_iter = 0;
   CHECK(planner->setup(s) == Status::bad_settings);
   s.sqp.max_iter = 50;
+  s.restart_max_iter = 0;
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.restart_max_iter = 10;
   REQUIRE(planner->setup(s) == Status::solved);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK(planner->plan({nan, 0.5}, {1.05, 0.5}, p) == Status::bad_input);
@@ -135,6 +138,14 @@ TEST_CASE("bad input and bad settings give a status and defined outputs", "[plan
   CHECK(planner->plan({1.05, 0.5}, {1.3, 0.5}, p) == Status::bad_input);  // goal out of box
   CHECK(planner->plan({1.05, 1.5}, {1.05, 0.5}, p) == Status::bad_input);  // s0 out of box
   CHECK(p.status == Status::bad_input);
+}
+
+TEST_CASE("the 4-step double planner, all its state included, fits in 32 KiB", "[planner][memory]") {
+  // Issue target: the planner workspace <= 32 KiB in double. sizeof is the whole object
+  // (settings, NLP, SQP and QP workspaces, last result); float is about half.
+  CHECK(sizeof(FootstepPlanner<double, 4>) <= 32 * 1024);
+  CHECK(sizeof(FootstepPlanner<float, 4>) <= 16 * 1024);
+  CHECK(sizeof(FootstepPlanner<double, 3>) < sizeof(FootstepPlanner<double, 4>));
 }
 
 TEST_CASE("the time budget bounds a solve", "[planner]") {
@@ -160,8 +171,9 @@ TEST_CASE("the cold-start guess is a heuristic inside the box, not a solution", 
   nlp.goal = {1.1, 0.8};
   NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> e;
   REQUIRE(nlp.evaluate(u, e));
-  CHECK(e.cE.tail<2>().cwiseAbs().maxCoeff() < 1e-12);      // it ends at the goal
-  CHECK(e.cE.head<6>().cwiseAbs().maxCoeff() > 1e-3);       // but the dynamics are not met
+  CHECK(nlp.state(x, 3) == nlp.goal);                      // it ends at the goal (data, not a variable)
+  CHECK((nlp.state(x, 2) - Eigen::Vector2d(1.0 + 2 * 0.1 / 3, 0.2 + 2 * 0.6 / 3)).norm() < 1e-12);  // on the line
+  CHECK(e.cE.cwiseAbs().maxCoeff() > 1e-3);                 // but the dynamics are not met
 }
 
 TEST_CASE("the NLP's Hessian is the Lagrangian's, projected only where it is not convex", "[planner][hessian]") {

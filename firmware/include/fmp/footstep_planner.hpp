@@ -1,8 +1,10 @@
 // The footstep planning NLP of spec §7 (paper §IV), solved by the fixed-memory SQP.
 //
-//   variables  x = [a_0, s_1, a_1, s_2, ..., a_{N-1}, s_N]   (a = (alpha, dL), s = (y, xd))
+//   variables  x = [a_0, s_1, a_1, s_2, ..., s_{N-1}, a_{N-1}]  (a = (alpha, dL), s = (y, xd))
 //   dynamics   P_{y,xd}(s_n, a_n) - s_{n+1} = 0,   n = 0..N-1     (learned return map P)
-//   goal       s_N - s_goal = 0
+//   goal       s_N = s_goal: s_N is not a variable but the goal itself, so the last dynamics
+//              row is P_{y,xd}(s_{N-1}, a_{N-1}) - s_goal = 0 (the same problem with two
+//              variables and two equalities fewer; the goal holds exactly at every iterate)
 //   margin     M(s_n, a_n) - eps >= 0,             n = 0..N-1     (learned failure margin; off-able)
 //   boxes      s_1..s_N in the state box, a_n in the action box
 //   objective  none, or sum_n (s_n - s_{n+1})' H (s_n - s_{n+1}),  H = diag(6.25, 0.25)
@@ -66,6 +68,10 @@ struct PlannerSettings {
   // On 400 random N = 4 tasks this turned 2.5-2.75 % of the tasks from infeasible into solved,
   // and roughly doubled the mean and tripled the 99th-percentile cold solve time.
   bool restart_on_infeasible = true;
+  // Iteration cap of that restart (at most sqp.max_iter). A restart that does not solve within
+  // it keeps the first verdict (infeasible): it only ever adds solved plans, and this bounds
+  // what it costs on the tasks that are infeasible after all.
+  int restart_max_iter = 100;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
@@ -90,6 +96,7 @@ Status validate(const PlannerSettings<Scalar>& s) {
   if (!std::isfinite(s.epsilon) || s.epsilon < Scalar(-1) || s.epsilon > Scalar(1)) return Status::bad_settings;
   if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
   if (!(s.precheck_slack == s.precheck_slack)) return Status::bad_settings;  // NaN
+  if (s.restart_max_iter < 1) return Status::bad_settings;
   return validate(s.sqp);
 }
 
@@ -116,7 +123,7 @@ struct FootstepNlp {
   static_assert(PModel::inputs == 4 && PModel::outputs == 3, "P maps (y, xd, alpha, dL) to (dx, y', xd')");
   static_assert(MModel::inputs == 4 && MModel::outputs == 1, "M maps (y, xd, alpha, dL) to a margin");
   using Scalar = S;
-  static constexpr int NX = 4 * N, NE = 2 * N + 2, NI = N;
+  static constexpr int NX = 4 * N - 2, NE = 2 * N, NI = N;
   using Vec = Eigen::Matrix<S, NX, 1>;
   using Vec2 = Eigen::Matrix<S, 2, 1>;
   using Box = HopperBox<S>;
@@ -130,23 +137,31 @@ struct FootstepNlp {
   S hessian_floor = S(1e-3);  // smallest curvature the exact-Hessian model keeps (scaled units)
 
   static constexpr int action_index(int n) { return 4 * n; }     // a_n
-  static constexpr int state_index(int n) { return 4 * n - 2; }  // s_n, n >= 1
+  static constexpr int state_index(int n) { return 4 * n - 2; }  // s_n, 1 <= n <= N - 1
 
   // The SQP works on scaled variables u in [-1, 1]^NX, x = center + radius .* u: every
   // variable then spans the same range, which keeps the quasi-Newton Hessian and the QPs
   // well conditioned. (The box of spec §2 is the scaling.)
   static Vec center() {
     Vec c;
-    for (int n = 0; n < N; ++n)
-      c.template segment<4>(4 * n) << S(0.5) * (Box::alpha_min + Box::alpha_max), S(0.5) * (Box::dL_min + Box::dL_max),
-          S(0.5) * (Box::y_min + Box::y_max), S(0.5) * (Box::xd_min + Box::xd_max);
+    for (int n = 0; n < N; ++n) {
+      c.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_min + Box::alpha_max),
+          S(0.5) * (Box::dL_min + Box::dL_max);
+      if (n + 1 < N)
+        c.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_min + Box::y_max),
+            S(0.5) * (Box::xd_min + Box::xd_max);
+    }
     return c;
   }
   static Vec radius() {
     Vec r;
-    for (int n = 0; n < N; ++n)
-      r.template segment<4>(4 * n) << S(0.5) * (Box::alpha_max - Box::alpha_min), S(0.5) * (Box::dL_max - Box::dL_min),
-          S(0.5) * (Box::y_max - Box::y_min), S(0.5) * (Box::xd_max - Box::xd_min);
+    for (int n = 0; n < N; ++n) {
+      r.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_max - Box::alpha_min),
+          S(0.5) * (Box::dL_max - Box::dL_min);
+      if (n + 1 < N)
+        r.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_max - Box::y_min),
+            S(0.5) * (Box::xd_max - Box::xd_min);
+    }
     return r;
   }
   static Vec to_scaled(const Vec& x) { return (x - center()).cwiseQuotient(radius()); }
@@ -156,8 +171,9 @@ struct FootstepNlp {
     ul.setConstant(S(-1));
     uu.setConstant(S(1));
   }
+  // s_n of a plan x: s_0 and s_N = goal are data, the others are variables.
   Vec2 state(const Vec& x, int n) const {
-    return n == 0 ? s0 : Vec2(x.template segment<2>(state_index(n)));
+    return n == 0 ? s0 : n == N ? goal : Vec2(x.template segment<2>(state_index(n)));
   }
 
   // Evaluation in scaled variables: the chain rule scales Jacobian and gradient columns.
@@ -218,18 +234,15 @@ struct FootstepNlp {
         H.template block<2, 2>(k0, k0) += V * ev.asDiagonal() * V.transpose();
       }
     }
-    // s_N (= the goal) feeds no network: the floor keeps its block positive definite.
-    for (int c = 0; c < 2; ++c) H(state_index(N) + c, state_index(N) + c) += std::max(hessian_floor, S(0));
     if (objective == PlannerObjective::state) {
-      // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0 is data.
+      // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0, s_N are data.
       const S q[2] = {S(6.25), S(0.25)};
       for (int n = 0; n < N; ++n) {
         for (int c = 0; c < 2; ++c) {
-          const int j = state_index(n + 1) + c;
-          H(j, j) += S(2) * q[c] * r(j) * r(j);
-          if (n > 0) {
-            const int i = state_index(n) + c;
-            H(i, i) += S(2) * q[c] * r(i) * r(i);
+          const int i = state_index(n) + c, j = state_index(n + 1) + c;
+          if (n + 1 < N) H(j, j) += S(2) * q[c] * r(j) * r(j);
+          if (n > 0) H(i, i) += S(2) * q[c] * r(i) * r(i);
+          if (n > 0 && n + 1 < N) {
             H(i, j) -= S(2) * q[c] * r(i) * r(j);
             H(j, i) -= S(2) * q[c] * r(i) * r(j);
           }
@@ -253,11 +266,12 @@ struct FootstepNlp {
       const Vec2 sn = state(x, n);
       in << sn(0), sn(1), x(action_index(n)), x(action_index(n) + 1);
       if (P.evaluate(in, p, Jp) != Status::solved) return false;
-      // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1}.
-      e.cE.template segment<2>(2 * n) = p.template tail<2>() - x.template segment<2>(state_index(n + 1));
+      // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1} (the goal for n = N - 1).
+      const Vec2 next = state(x, n + 1);
+      e.cE.template segment<2>(2 * n) = p.template tail<2>() - next;
       if (n > 0) e.JE.template block<2, 2>(2 * n, state_index(n)) = Jp.template block<2, 2>(1, 0);
       e.JE.template block<2, 2>(2 * n, action_index(n)) = Jp.template block<2, 2>(1, 2);
-      e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
+      if (n + 1 < N) e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
       if (margin_on) {
         if (M.evaluate(in, m, Jm) != Status::solved) return false;
         e.cI(n) = m(0) - epsilon;
@@ -267,15 +281,13 @@ struct FootstepNlp {
         e.cI(n) = S(1);  // switched off: a constant, always satisfied row
       }
       if (objective == PlannerObjective::state) {
-        const Vec2 d = sn - x.template segment<2>(state_index(n + 1));
+        const Vec2 d = sn - next;
         const Vec2 Hd(S(6.25) * d(0), S(0.25) * d(1));
         e.f += d.dot(Hd);
         if (n > 0) e.grad.template segment<2>(state_index(n)) += S(2) * Hd;
-        e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
+        if (n + 1 < N) e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
       }
     }
-    e.cE.template tail<2>() = x.template segment<2>(state_index(N)) - goal;
-    e.JE.template block<2, 2>(2 * N, state_index(N)) = Eigen::Matrix<S, 2, 2>::Identity();
     return e.cE.allFinite() && e.cI.allFinite();
   }
 };
@@ -329,7 +341,8 @@ class FootstepPlanner {
       const Vec2 next = s0 + t * (goal - s0);
       const Scalar alpha = clamp(Scalar(0.38) * Scalar(0.5) * (prev(1) + next(1)), Box::alpha_min, Box::alpha_max);
       const Scalar dL = clamp(Scalar(0.034) + Scalar(0.5) * (next(0) - prev(0)), Box::dL_min, Box::dL_max);
-      x.template segment<4>(4 * n) << alpha, dL, next(0), next(1);
+      x.template segment<2>(Nlp::action_index(n)) << alpha, dL;
+      if (n + 1 < N) x.template segment<2>(Nlp::state_index(n + 1)) = next;
       prev = next;
     }
     return x;
@@ -339,16 +352,18 @@ class FootstepPlanner {
   // the box), the later states on the line from s_1 to the goal, the heuristic's actions.
   typename Nlp::Vec restart_guess(const Vec2& s0, const Vec2& goal, const Vec2& a0) const {
     typename Nlp::Vec x = initial_guess(s0, goal);
-    typename Mlp<Scalar, PModel>::Input in;
-    typename Mlp<Scalar, PModel>::Output p;
-    in << s0(0), s0(1), a0(0), a0(1);
-    Vec2 s1 = x.template segment<2>(Nlp::state_index(1));
-    if (nlp_.P.evaluate(in, p) == Status::solved)
-      s1 << clamp(p(1), Box::y_min, Box::y_max), clamp(p(2), Box::xd_min, Box::xd_max);
     x.template segment<2>(Nlp::action_index(0)) = a0;
-    for (int n = 1; n <= N; ++n) {
-      const Scalar t = N == 1 ? Scalar(1) : Scalar(n - 1) / Scalar(N - 1);
-      x.template segment<2>(Nlp::state_index(n)) = s1 + t * (goal - s1);
+    if constexpr (N > 1) {  // N = 1: s_1 is the goal, a_0 is all there is
+      typename Mlp<Scalar, PModel>::Input in;
+      typename Mlp<Scalar, PModel>::Output p;
+      in << s0(0), s0(1), a0(0), a0(1);
+      Vec2 s1 = x.template segment<2>(Nlp::state_index(1));
+      if (nlp_.P.evaluate(in, p) == Status::solved)
+        s1 << clamp(p(1), Box::y_min, Box::y_max), clamp(p(2), Box::xd_min, Box::xd_max);
+      for (int n = 1; n < N; ++n) {
+        const Scalar t = Scalar(n - 1) / Scalar(N - 1);
+        x.template segment<2>(Nlp::state_index(n)) = s1 + t * (goal - s1);
+      }
     }
     return x;
   }
@@ -357,10 +372,6 @@ class FootstepPlanner {
 
  private:
   static Scalar clamp(Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); }
-  static typename Nlp::Vec with_goal(typename Nlp::Vec x, const Vec2& goal) {
-    x.template segment<2>(Nlp::state_index(N)) = goal;
-    return x;
-  }
 
   template <class Clock>
   Status run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const Clock& clock) {
@@ -378,24 +389,32 @@ class FootstepPlanner {
     bool shift = true;
     if (warm) {
       const Vec2 r = Vec2(Box::y_max - Box::y_min, Box::xd_max - Box::xd_min);
-      const Vec2 prev_s1 = Nlp::from_scaled(result_.x).template segment<2>(Nlp::state_index(1));
+      const Vec2 prev_s1 = nlp_.state(Nlp::from_scaled(result_.x), 1);  // nlp_ still holds the previous task
       shift = (s0 - prev_s1).cwiseQuotient(r).squaredNorm() < (s0 - nlp_.s0).cwiseQuotient(r).squaredNorm();
     }
     nlp_.s0 = s0;
     nlp_.goal = goal;
     typename Solver::Start start;
     if (warm && !shift) {
-      start = Solver::Start::from(result_);
-      start.x = Nlp::to_scaled(with_goal(Nlp::from_scaled(start.x), goal));
+      start = Solver::Start::from(result_);  // the goal is data: nothing to move
     } else if (warm) {
       start = Solver::Start::from(result_);
-      // Shift by one step: block n+1 becomes block n; the last block is repeated.
-      for (int n = 0; n + 1 < N; ++n) start.x.template segment<4>(4 * n) = result_.x.template segment<4>(4 * (n + 1));
+      // Shift by one step: (a_n, s_{n+1}) <- (a_{n+1}, s_{n+2}); the last action is repeated
+      // and s_{N-1} starts at the goal (the previous s_N).
+      const typename Nlp::Vec prev = Nlp::from_scaled(result_.x);
+      typename Nlp::Vec x = prev;
+      if constexpr (N > 1) {
+        for (int n = 0; n + 1 < N; ++n) {
+          x.template segment<2>(Nlp::action_index(n)) = prev.template segment<2>(Nlp::action_index(n + 1));
+          x.template segment<2>(Nlp::state_index(n + 1)) =
+              n + 2 < N ? Vec2(prev.template segment<2>(Nlp::state_index(n + 2))) : nlp_.goal;
+        }
+      }
       for (int n = 0; n + 1 < N; ++n) {
         start.lambda_E.template segment<2>(2 * n) = result_.lambda_E.template segment<2>(2 * (n + 1));
         start.lambda_I(n) = result_.lambda_I(n + 1);
       }
-      start.x = Nlp::to_scaled(with_goal(Nlp::from_scaled(start.x), goal));
+      start.x = Nlp::to_scaled(x);
     } else {
       start.x = Nlp::to_scaled(initial_guess(s0, goal));
     }
@@ -423,6 +442,7 @@ class FootstepPlanner {
         a0 = first_step_search(s0, best);
       }
       SqpSettings<Scalar> again = settings_.sqp;
+      again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
       const std::uint64_t spent = clock.now_us() - t0;
       bool time_left = true;
       if (again.time_budget_us > 0) {
@@ -432,7 +452,21 @@ class FootstepPlanner {
       if (time_left) {
         start = typename Solver::Start{};
         start.x = Nlp::to_scaled(restart_guess(s0, goal, a0));
-        st = Solver::solve(nlp_, again, start, workspace_, result_, clock);
+        // Only a solved restart replaces the first verdict (whose least-violation point is
+        // kept otherwise: saved here rather than in a second SqpResult, to save memory).
+        const typename Nlp::Vec first_x = result_.x;
+        const Scalar first_f = result_.f, first_violation = result_.max_violation;
+        const int first_iterations = result_.iterations;
+        if (Solver::solve(nlp_, again, start, workspace_, result_, clock) == Status::solved) {
+          st = Status::solved;
+        } else {
+          result_ = typename Solver::Result{};
+          result_.status = Status::infeasible;
+          result_.x = first_x;
+          result_.f = first_f;
+          result_.max_violation = first_violation;
+          result_.iterations = first_iterations;
+        }
       }
     }
     has_previous_ = st == Status::solved;

@@ -32,4 +32,26 @@ struct QpProblem {
       Eigen::Matrix<Scalar, NV, 1>::Constant(std::numeric_limits<Scalar>::infinity());
 };
 
+// What QpSolver::setup reads: QpProblem through this view, or any other type with the same
+// accessors, e.g. one that assembles the data from the caller's own storage (the SQP's
+// subproblems) so that no QpProblem copy of it has to exist. Entries are read once each.
+//   int n(), ne(), ni();  Scalar H(i, j), g(i), A_eq(i, j), b_eq(i), C(i, j), l(i), u(i),
+//   xl(i), xu(i)   (i, j < n, ne, ni as applicable)
+template <typename Scalar, int NV, int NE, int NI>
+struct QpProblemView {
+  const QpProblem<Scalar, NV, NE, NI>& p;
+  int n() const { return p.n; }
+  int ne() const { return p.ne; }
+  int ni() const { return p.ni; }
+  Scalar H(int i, int j) const { return p.H(i, j); }
+  Scalar g(int i) const { return p.g(i); }
+  Scalar A_eq(int i, int j) const { return p.A_eq(i, j); }
+  Scalar b_eq(int i) const { return p.b_eq(i); }
+  Scalar C(int i, int j) const { return p.C(i, j); }
+  Scalar l(int i) const { return p.l(i); }
+  Scalar u(int i) const { return p.u(i); }
+  Scalar xl(int i) const { return p.xl(i); }
+  Scalar xu(int i) const { return p.xu(i); }
+};
+
 }  // namespace fmp

@@ -61,62 +61,73 @@ class QpSolver {
 
   // ---- free API on an external workspace ----
   static Status setup(Workspace& w, const Problem& p, const Settings& s) {
+    return setup_from(w, QpProblemView<Scalar, NV, NE, NI>{p}, s);
+  }
+  // The same from any problem source with QpProblemView's accessors (fmp/qp/problem.hpp).
+  template <class Source>
+  static Status setup_from(Workspace& w, const Source& p, const Settings& s) {
     w.ready = false;
     if (validate(s) != Status::solved) return Status::bad_settings;
-    if (p.n < 1 || p.ne < 0 || p.ni < 0) return Status::bad_input;
-    if (p.n > NV || p.ne > NE || p.ni > NI) return Status::capacity_exceeded;
-    const int n = p.n, ne = p.ne, ni = p.ni;
+    const int n = p.n(), ne = p.ne(), ni = p.ni();
+    if (n < 1 || ne < 0 || ni < 0) return Status::bad_input;
+    if (n > NV || ne > NE || ni > NI) return Status::capacity_exceeded;
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    // Lower triangle (with the diagonal) of H into HLt; the upper triangle is only compared.
     Scalar hmax = Scalar(0);
     for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(p.g(i))) return Status::bad_input;
-      for (int j = 0; j < n; ++j) {
-        if (!std::isfinite(p.H(i, j))) return Status::bad_input;
-        hmax = std::max(hmax, std::abs(p.H(i, j)));
+      const Scalar gi = p.g(i);
+      if (!std::isfinite(gi)) return Status::bad_input;
+      w.g(i) = gi;
+      for (int j = 0; j <= i; ++j) {
+        const Scalar hij = p.H(i, j);
+        if (!std::isfinite(hij)) return Status::bad_input;
+        w.HLt(i, j) = hij;
+        hmax = std::max(hmax, std::abs(hij));
       }
     }
     for (int i = 0; i < n; ++i)
-      for (int j = 0; j < i; ++j)
-        if (std::abs(p.H(i, j) - p.H(j, i)) > Scalar(1000) * eps() * std::max(Scalar(1), hmax))
+      for (int j = i + 1; j < n; ++j) {
+        const Scalar hji = p.H(i, j);  // upper triangle
+        if (!std::isfinite(hji)) return Status::bad_input;
+        if (std::abs(hji - w.HLt(j, i)) > Scalar(1000) * eps() * std::max(Scalar(1), std::max(hmax, std::abs(hji))))
           return Status::bad_input;  // not symmetric
+        w.HLt(j, i) = Scalar(0.5) * (w.HLt(j, i) + hji);
+      }
     w.n = n;
     w.ne = ne;
     w.ni = ni;
     w.nc = ne + ni + n;
     w.trivially_infeasible = false;
-    w.HLt.setZero();
-    w.Linv_diag.setZero();
-    w.g.setZero();
-    for (int i = 0; i < n; ++i) {
-      w.g(i) = p.g(i);
-      for (int j = 0; j <= i; ++j) w.HLt(i, j) = Scalar(0.5) * (p.H(i, j) + p.H(j, i));
-    }
-    w.A.setZero();
     for (int i = 0; i < ne; ++i) {
-      if (!std::isfinite(p.b_eq(i))) return Status::bad_input;
+      const Scalar b = p.b_eq(i);
+      if (!std::isfinite(b)) return Status::bad_input;
       for (int j = 0; j < n; ++j) {
-        if (!std::isfinite(p.A_eq(i, j))) return Status::bad_input;
-        w.A(i, j) = p.A_eq(i, j);
+        const Scalar a = p.A_eq(i, j);
+        if (!std::isfinite(a)) return Status::bad_input;
+        w.A(i, j) = a;
       }
-      w.lo(i) = p.b_eq(i);
-      w.hi(i) = p.b_eq(i);
+      w.lo(i) = b;
+      w.hi(i) = b;
     }
     for (int i = 0; i < ni; ++i) {
       const int r = ne + i;
-      if (!bound_ok(p.l(i), p.u(i))) return Status::bad_input;
+      const Scalar lo = p.l(i), hi = p.u(i);
+      if (!bound_ok(lo, hi)) return Status::bad_input;
       for (int j = 0; j < n; ++j) {
-        if (!std::isfinite(p.C(i, j))) return Status::bad_input;
-        w.A(r, j) = p.C(i, j);
+        const Scalar a = p.C(i, j);
+        if (!std::isfinite(a)) return Status::bad_input;
+        w.A(r, j) = a;
       }
-      w.lo(r) = p.l(i);
-      w.hi(r) = p.u(i);
+      w.lo(r) = lo;
+      w.hi(r) = hi;
     }
     for (int j = 0; j < n; ++j) {  // bounds: unit rows, already normalised
       const int r = ne + ni + j;
-      if (!bound_ok(p.xl(j), p.xu(j))) return Status::bad_input;
-      w.lo(r) = p.xl(j);
-      w.hi(r) = p.xu(j);
-      if (w.lo(r) > w.hi(r)) w.trivially_infeasible = true;
+      const Scalar lo = p.xl(j), hi = p.xu(j);
+      if (!bound_ok(lo, hi)) return Status::bad_input;
+      w.lo(r) = lo;
+      w.hi(r) = hi;
+      if (lo > hi) w.trivially_infeasible = true;
     }
     for (int r = 0; r < ne + ni; ++r) {
       if (w.lo(r) > w.hi(r)) w.trivially_infeasible = true;
@@ -323,7 +334,6 @@ class QpSolver {
       }
     }
     for (int i = 0; i <= q; ++i) w.R(i, q) = w.d(i);
-    for (int i = q + 1; i < n; ++i) w.R(i, q) = Scalar(0);
     w.act[q] = row;
     w.side[q] = static_cast<std::int8_t>(sd);
     w.locked[q] = lock;
@@ -331,27 +341,29 @@ class QpSolver {
     w.state[row] = lock ? std::int8_t(2) : static_cast<std::int8_t>(sd);
     w.q = q + 1;
   }
-  // Removes active constraint at position l.
+  // Removes active constraint at position l: the columns after it move one to the left,
+  // which leaves a subdiagonal (the old diagonal) that Givens rotations remove again.
   static void drop_active(Workspace& w, int l) {
     const int n = w.n;
     w.state[w.act[l]] = (w.lo(w.act[l]) == w.hi(w.act[l])) ? std::int8_t(3) : std::int8_t(0);
+    Scalar sub[NV];  // sub[j]: entry (j + 1, j) of R after the shift (not stored in the packing)
     for (int j = l; j < w.q - 1; ++j) {
       w.act[j] = w.act[j + 1];
       w.side[j] = w.side[j + 1];
       w.locked[j] = w.locked[j + 1];
       w.u(j) = w.u(j + 1);
-      for (int i = 0; i < n; ++i) w.R(i, j) = w.R(i, j + 1);
+      // In place: column j + 1 is read before column j + 1's storage is written (next step).
+      for (int i = 0; i <= j; ++i) w.R(i, j) = w.R(i, j + 1);
+      sub[j] = w.R(j + 1, j + 1);
     }
     w.q -= 1;
     const int q = w.q;
-    for (int i = 0; i < n; ++i) w.R(i, q) = Scalar(0);
     for (int j = l; j < q; ++j) {
-      Scalar cc = w.R(j, j), ss = w.R(j + 1, j);
+      Scalar cc = w.R(j, j), ss = sub[j];
       const Scalar h = std::hypot(cc, ss);
       if (h == Scalar(0)) continue;
       cc /= h;
       ss /= h;
-      w.R(j + 1, j) = Scalar(0);
       if (cc < Scalar(0)) {
         w.R(j, j) = -h;
         cc = -cc;
@@ -381,7 +393,7 @@ class QpSolver {
   static Status init_working_set(Workspace& w, const ActiveSet* warm, const Settings& s) {
     for (int c = 0; c < w.n; ++c)  // J = L^{-T}: strict upper triangle of HLt, Linv_diag
       for (int i = 0; i < w.n; ++i) w.J(i, c) = i < c ? w.HLt(i, c) : i == c ? w.Linv_diag(c) : Scalar(0);
-    w.R.setZero();
+    w.R_packed.setZero();
     w.q = 0;
     w.state.fill(0);
     for (int r = 0; r < w.nc; ++r) {

@@ -33,9 +33,11 @@ struct QpWorkspace {
 
   // Factors of the Goldfarb-Idnani method: G = H + rho I = L L', J = L^{-T} Q, and R upper
   // triangular with J' N = [R; 0] for the active normals N. (setup computes L in J as
-  // scratch; only L^{-T} is kept.)
+  // scratch; only L^{-T} is kept.) R is packed by columns: only its upper triangle exists.
   Mat J = Mat::Zero();
-  Mat R = Mat::Zero();
+  Eigen::Matrix<Scalar, NV*(NV + 1) / 2, 1> R_packed = Eigen::Matrix<Scalar, NV*(NV + 1) / 2, 1>::Zero();
+  Scalar& R(int i, int j) { return R_packed(j * (j + 1) / 2 + i); }  // i <= j
+  Scalar R(int i, int j) const { return R_packed(j * (j + 1) / 2 + i); }
   int q = 0;                           // active count
   std::array<int, NV> act{};           // active row index
   std::array<std::int8_t, NV> side{};  // +1: a'x >= lo, -1: a'x <= hi

@@ -7,14 +7,15 @@
 //  - Globalisation: l1 exact penalty phi = f + nu (|c_E|_1 + |min(0, c_I)|_1), Armijo
 //    backtracking on its directional derivative; nu >= 1.5 |lambda|_inf, never decreased.
 //  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
-//    (slacks p, n >= 0 on equalities, t >= 0 on inequalities, weight nu) is solved instead.
+//    (one slack t >= 0 per row, |c_E + J_E d| <= t_E and c_I + J_I d + t_I >= 0, weight nu)
+//    is solved instead.
 //    A pure feasibility QP (no objective term) measures the best linearised violation
 //    reduction; when it is ~0 at a point with nonzero violation, x is a stationary point of the
 //    violation and the problem is declared Status::infeasible (x = least-violation point).
 //  - Convergence: |grad L|_inf <= tol_opt max(1, |multipliers|_inf), complementarity likewise,
 //    max violation <= tol_feas.
 // Cost per iteration: one evaluation per line-search trial, one QP setup (O(n^3) Cholesky of B,
-// n = NX) and solve; the BFGS update is O(n^2).
+// n = NX; elastic QPs: n = NX + NE + NI) and solve; the BFGS update is O(n^2).
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
@@ -32,13 +33,17 @@ namespace fmp {
 
 template <typename Scalar, int NX, int NE, int NI>
 struct SqpWorkspace {
-  static constexpr int NXE = NX + 2 * NE + NI;  // elastic QP: d, p, n, t
+  // Elastic QP: d, one slack per equality (|c_E + J_E d| <= t_E: two rows) and per
+  // inequality (c_I + J_I d + t_I >= 0).
+  static constexpr int NXE = NX + NE + NI;
+  static constexpr int NRE = 2 * NE + NI;  // its rows
   using Vec = Eigen::Matrix<Scalar, NX, 1>;
   // One QP solver of the elastic size serves both subproblems (the regular one uses its
-  // leading NX variables): they never run at the same time, and the QP's storage is most of
-  // the workspace. Each keeps its own result (and so its own warm-start active set).
-  using QpE = QpSolver<Scalar, NXE, NE, NI>;
-  typename QpE::Problem qp_problem{};
+  // leading NX variables, and its NE + NI rows with l = u on the equalities): they never run
+  // at the same time, and the QP's storage is most of the workspace. Each keeps its own
+  // result (and so its own warm-start active set). The QP reads its data straight from this
+  // workspace (sqp_detail::RegularQp, ElasticQp): there is no QpProblem copy.
+  using QpE = QpSolver<Scalar, NXE, 0, NRE>;
   typename QpE::Workspace qp{};
   typename QpE::Result qp_result{};
   typename QpE::Result eqp_result{};
@@ -62,6 +67,67 @@ struct has_hessian<P, std::void_t<decltype(std::declval<const P&>().hessian(
                           std::declval<const Eigen::Matrix<typename P::Scalar, P::NI, 1>&>(),
                           std::declval<Eigen::Matrix<typename P::Scalar, P::NX, P::NX>&>()))>>
     : std::true_type {};
+
+// The QP subproblems as QpSolver problem sources (fmp/qp/problem.hpp), read in place.
+// Regular: min 1/2 d'Bd + grad'd  s.t.  J_E d = -c_E (rows l = u),  J_I d >= -c_I,
+// xl - x <= d <= xu - x.
+template <typename Scalar, int NX, int NE, int NI>
+struct RegularQp {
+  const SqpWorkspace<Scalar, NX, NE, NI>& w;
+  static Scalar inf() { return std::numeric_limits<Scalar>::infinity(); }
+  int n() const { return NX; }
+  int ne() const { return 0; }
+  int ni() const { return NE + NI; }
+  Scalar H(int i, int j) const { return w.B(i, j); }
+  Scalar g(int i) const { return w.ev.grad(i); }
+  Scalar A_eq(int, int) const { return Scalar(0); }
+  Scalar b_eq(int) const { return Scalar(0); }
+  Scalar C(int r, int j) const { return r < NE ? w.ev.JE(r, j) : w.ev.JI(r - NE, j); }
+  Scalar l(int r) const { return r < NE ? -w.ev.cE(r) : -w.ev.cI(r - NE); }
+  Scalar u(int r) const { return r < NE ? -w.ev.cE(r) : inf(); }
+  Scalar xl(int j) const { return w.xl(j) - w.x(j); }
+  Scalar xu(int j) const { return w.xu(j) - w.x(j); }
+};
+
+// Elastic (l1-relaxed): variables (d, t_E, t_I), min 1/2 d'Hd + gd'd + weight sum(t) +
+// delta/2 |t|^2 with H = B (or I for the pure feasibility QP, gd = 0 then), rows
+//   2i:      J_E,i d - t_E,i <= -c_E,i       2i + 1:  J_E,i d + t_E,i >= -c_E,i
+//   2NE + k: J_I,k d + t_I,k >= -c_I,k,      t >= 0,  xl - x <= d <= xu - x.
+// (The same minimiser as the usual p - n split of each equality, with one slack fewer.)
+template <typename Scalar, int NX, int NE, int NI>
+struct ElasticQp {
+  const SqpWorkspace<Scalar, NX, NE, NI>& w;
+  Scalar weight, delta;
+  bool with_objective;
+  static Scalar inf() { return std::numeric_limits<Scalar>::infinity(); }
+  int n() const { return NX + NE + NI; }
+  int ne() const { return 0; }
+  int ni() const { return 2 * NE + NI; }
+  Scalar H(int i, int j) const {
+    if (i < NX && j < NX) return with_objective ? w.B(i, j) : Scalar(i == j ? 1 : 0);
+    return i == j ? delta : Scalar(0);
+  }
+  Scalar g(int i) const { return i < NX ? (with_objective ? w.ev.grad(i) : Scalar(0)) : weight; }
+  Scalar A_eq(int, int) const { return Scalar(0); }
+  Scalar b_eq(int) const { return Scalar(0); }
+  Scalar C(int r, int j) const {
+    if (r < 2 * NE) {
+      const int i = r / 2;
+      if (j < NX) return w.ev.JE(i, j);
+      return j == NX + i ? Scalar((r % 2) ? 1 : -1) : Scalar(0);
+    }
+    const int k = r - 2 * NE;
+    if (j < NX) return w.ev.JI(k, j);
+    return j == NX + NE + k ? Scalar(1) : Scalar(0);
+  }
+  Scalar l(int r) const {
+    if (r < 2 * NE) return (r % 2) ? -w.ev.cE(r / 2) : -inf();
+    return -w.ev.cI(r - 2 * NE);
+  }
+  Scalar u(int r) const { return (r < 2 * NE && r % 2 == 0) ? -w.ev.cE(r / 2) : inf(); }
+  Scalar xl(int j) const { return j < NX ? w.xl(j) - w.x(j) : Scalar(0); }
+  Scalar xu(int j) const { return j < NX ? w.xu(j) - w.x(j) : inf(); }
+};
 }  // namespace sqp_detail
 
 template <typename Problem>
@@ -148,8 +214,8 @@ class SqpSolver {
       if (qs == Status::solved) {
         elastic_run = 0;
         w.d = w.qp_result.x.template head<NX>();
-        w.lE = -w.qp_result.y_eq;
-        w.lI = (-w.qp_result.y_in).cwiseMax(Scalar(0));
+        w.lE = -w.qp_result.y_in.template head<NE>();
+        w.lI = (-w.qp_result.y_in.template segment<NI>(NE)).cwiseMax(Scalar(0));
         w.z = -w.qp_result.y_bound.template head<NX>();
         nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w) + set.tol_opt), set.penalty_max);
       } else {
@@ -194,8 +260,8 @@ class SqpSolver {
         }
         lin_viol = slack_sum(w);
         for (int i = 0; i < NX; ++i) w.d(i) = w.eqp_result.x(i);
-        w.lE = -w.eqp_result.y_eq;
-        w.lI = (-w.eqp_result.y_in).cwiseMax(Scalar(0));
+        for (int i = 0; i < NE; ++i) w.lE(i) = -(w.eqp_result.y_in(2 * i) + w.eqp_result.y_in(2 * i + 1));
+        w.lI = (-w.eqp_result.y_in.template segment<NI>(2 * NE)).cwiseMax(Scalar(0));
         for (int i = 0; i < NX; ++i) w.z(i) = -w.eqp_result.y_bound(i);
       }
       // ---- line search on the l1 merit ----
@@ -300,8 +366,7 @@ class SqpSolver {
   }
   static Scalar qp_max_multiplier(const Workspace& w) {
     Scalar m = Scalar(0);
-    for (int i = 0; i < NE; ++i) m = std::max(m, std::abs(w.qp_result.y_eq(i)));
-    for (int i = 0; i < NI; ++i) m = std::max(m, std::abs(w.qp_result.y_in(i)));
+    for (int i = 0; i < NE + NI; ++i) m = std::max(m, std::abs(w.qp_result.y_in(i)));
     return m;
   }
   static Scalar max_multiplier(const Workspace& w) {
@@ -341,68 +406,21 @@ class SqpSolver {
            violation_inf(w, w.ev) <= set.tol_feas;
   }
   static Status solve_qp(Workspace& w, const Settings& set, bool warm) {
-    auto& p = w.qp_problem;  // only the leading NX columns are read
-    p.n = NX;
-    p.ne = NE;
-    p.ni = NI;
-    p.H.template topLeftCorner<NX, NX>() = w.B;
-    p.g.template head<NX>() = w.ev.grad;
-    p.A_eq.template leftCols<NX>() = w.ev.JE;
-    p.b_eq = -w.ev.cE;
-    p.C.template leftCols<NX>() = w.ev.JI;
-    p.l = -w.ev.cI;
-    p.u.setConstant(inf());
-    p.xl.template head<NX>() = w.xl - w.x;
-    p.xu.template head<NX>() = w.xu - w.x;
     using QpE = typename Workspace::QpE;
-    Status st = QpE::setup(w.qp, p, set.qp);
+    Status st = QpE::setup_from(w.qp, sqp_detail::RegularQp<Scalar, NX, NE, NI>{w}, set.qp);
     if (st != Status::solved) return st;
     const auto active = w.qp_result.active;
     return QpE::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr);
   }
   // Elastic QP. with_objective = false: pure feasibility (grad term dropped).
   static Status solve_elastic(Workspace& w, const Settings& set, Scalar weight, bool with_objective) {
-    constexpr int NXE = Workspace::NXE;
-    auto& p = w.qp_problem;
-    p.n = NXE;
-    p.ne = NE;
-    p.ni = NI;
     Scalar bmax = Scalar(1);
     for (int i = 0; i < NX && with_objective; ++i) bmax = std::max(bmax, std::abs(w.B(i, i)));
-    const Scalar delta = std::cbrt(eps()) * bmax;
-    p.H.setZero();
     // The feasibility QP uses the identity metric: its reduction ~ |violation slope|^2 / 2
     // measures stationarity of the violation independently of the BFGS scaling.
-    if (with_objective) {
-      p.H.template topLeftCorner<NX, NX>() = w.B;
-    } else {
-      for (int i = 0; i < NX; ++i) p.H(i, i) = Scalar(1);
-    }
-    for (int i = NX; i < NXE; ++i) p.H(i, i) = delta;
-    p.g.setConstant(weight);
-    for (int i = 0; i < NX; ++i) p.g(i) = with_objective ? w.ev.grad(i) : Scalar(0);
-    p.A_eq.setZero();
-    p.A_eq.template leftCols<NX>() = w.ev.JE;
-    for (int i = 0; i < NE; ++i) {
-      p.A_eq(i, NX + i) = Scalar(-1);
-      p.A_eq(i, NX + NE + i) = Scalar(1);
-    }
-    p.b_eq = -w.ev.cE;
-    p.C.setZero();
-    p.C.template leftCols<NX>() = w.ev.JI;
-    for (int i = 0; i < NI; ++i) p.C(i, NX + 2 * NE + i) = Scalar(1);
-    p.l = -w.ev.cI;
-    p.u.setConstant(inf());
-    for (int i = 0; i < NX; ++i) {
-      p.xl(i) = w.xl(i) - w.x(i);
-      p.xu(i) = w.xu(i) - w.x(i);
-    }
-    for (int i = NX; i < NXE; ++i) {
-      p.xl(i) = Scalar(0);
-      p.xu(i) = inf();
-    }
+    const Scalar delta = std::cbrt(eps()) * bmax;
     using QpE = typename Workspace::QpE;
-    Status st = QpE::setup(w.qp, p, set.qp);
+    Status st = QpE::setup_from(w.qp, sqp_detail::ElasticQp<Scalar, NX, NE, NI>{w, weight, delta, with_objective}, set.qp);
     if (st != Status::solved) return st;
     const auto active = w.eqp_result.active;
     return QpE::solve(w.qp, set.qp, w.eqp_result, &active);
