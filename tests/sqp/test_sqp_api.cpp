@@ -175,7 +175,63 @@ struct Circle {
     return true;
   }
 };
+
+// The same problem with the optional fast paths: values-only line-search trials and value +
+// derivatives + Hessian in one call. It counts which entry points the SQP uses.
+struct FastCircle : Circle {
+  int* full_calls = nullptr;
+  int* values_calls = nullptr;
+  int* fused_calls = nullptr;
+  bool evaluate(const Eigen::Vector2d& x, fmp::NlpEvaluation<double, 2, 1, 0>& e) const {
+    if (full_calls) ++*full_calls;
+    return Circle::evaluate(x, e);
+  }
+  bool evaluate_values(const Eigen::Vector2d& x, fmp::NlpEvaluation<double, 2, 1, 0>& e) const {
+    if (values_calls) ++*values_calls;
+    e.grad.setConstant(std::numeric_limits<double>::quiet_NaN());  // must not be read
+    e.JE.setConstant(std::numeric_limits<double>::quiet_NaN());
+    e.f = (x(0) - 1) * (x(0) - 1) + (x(1) - 2) * (x(1) - 2);
+    e.cE << x.squaredNorm() - 1;
+    return true;
+  }
+  bool evaluate_with_hessian(const Eigen::Vector2d& x, const Eigen::Matrix<double, 1, 1>& lE,
+                             const Eigen::Matrix<double, 0, 1>& lI, fmp::NlpEvaluation<double, 2, 1, 0>& e,
+                             Eigen::Matrix2d& H) const {
+    if (fused_calls) ++*fused_calls;
+    return Circle::evaluate(x, e) && Circle::hessian(x, lE, lI, H);
+  }
+};
 }  // namespace
+
+TEST_CASE("values-only trials and the fused evaluation give the same iterates as the plain problem", "[sqp][hessian]") {
+  for (const auto hess : {fmp::SqpHessian::exact, fmp::SqpHessian::bfgs}) {
+    fmp::SqpSettings<double> s;
+    s.hessian = hess;
+    const Eigen::Vector2d x0(2.0, -1.0);
+    static fmp::SqpSolver<Circle>::Workspace ws_plain;
+    static fmp::SqpSolver<FastCircle>::Workspace ws_fast;
+    fmp::SqpSolver<Circle>::Result plain;
+    fmp::SqpSolver<FastCircle>::Result fast;
+    REQUIRE(fmp::SqpSolver<Circle>::solve(Circle{}, s, x0, ws_plain, plain) == fmp::Status::solved);
+    int full = 0, values = 0, fused = 0;
+    FastCircle prob;
+    prob.full_calls = &full;
+    prob.values_calls = &values;
+    prob.fused_calls = &fused;
+    REQUIRE(fmp::SqpSolver<FastCircle>::solve(prob, s, x0, ws_fast, fast) == fmp::Status::solved);
+    CHECK(fast.iterations == plain.iterations);
+    CHECK(fast.x.isApprox(plain.x, 1e-12));
+    CHECK(fast.lambda_E.isApprox(plain.lambda_E, 1e-10));
+    CHECK(values >= fast.iterations);  // every trial is values-only
+    if (hess == fmp::SqpHessian::exact) {
+      CHECK(fused >= fast.iterations - 1);  // after each accepted trial
+      CHECK(full == 1);                     // only the start point
+    } else {
+      CHECK(fused == 0);
+      CHECK(full == 1 + fast.iterations);   // BFGS needs grad L at each accepted trial
+    }
+  }
+}
 
 TEST_CASE("SQP with the problem's exact Hessian converges to the optimum, faster than BFGS", "[sqp][hessian]") {
   using Solver = fmp::SqpSolver<Circle>;

@@ -176,13 +176,26 @@ struct FootstepNlp {
     return n == 0 ? s0 : n == N ? goal : Vec2(x.template segment<2>(state_index(n)));
   }
 
+  using Eval = NlpEvaluation<S, NX, NE, NI>;
+  using MultE = Eigen::Matrix<S, NE, 1>;
+  using MultI = Eigen::Matrix<S, NI, 1>;
+  using Hess = Eigen::Matrix<S, NX, NX>;
+
   // Evaluation in scaled variables: the chain rule scales Jacobian and gradient columns.
-  bool evaluate(const Vec& u, NlpEvaluation<S, NX, NE, NI>& e) const {
-    if (!evaluate_unscaled(from_scaled(u), e)) return false;
-    const Vec r = radius();
-    e.grad = e.grad.cwiseProduct(r);
-    e.JE = e.JE * r.asDiagonal();
-    e.JI = e.JI * r.asDiagonal();
+  bool evaluate(const Vec& u, Eval& e) const {
+    if (!pass<Pass::jacobians>(from_scaled(u), e, nullptr, nullptr, nullptr)) return false;
+    scale_derivatives(e);
+    return true;
+  }
+  // f, c_E and c_I only (forward passes of the nets): what a line-search trial needs.
+  bool evaluate_values(const Vec& u, Eval& e) const {
+    return pass<Pass::values>(from_scaled(u), e, nullptr, nullptr, nullptr);
+  }
+  // evaluate() and hessian() in one pass over the nets (each net is run once, for its value,
+  // Jacobian and curvature together).
+  bool evaluate_with_hessian(const Vec& u, const MultE& lambda_E, const MultI& lambda_I, Eval& e, Hess& H) const {
+    if (!pass<Pass::hessian>(from_scaled(u), e, &lambda_E, &lambda_I, &H)) return false;
+    scale_derivatives(e);
     return true;
   }
 
@@ -190,11 +203,40 @@ struct FootstepNlp {
   // curvature in (s_n, a_n), weighted by the multipliers of the rows that use them, is
   // projected onto {eigenvalues >= hessian_floor} (a 4 x 4 eigendecomposition; the model need
   // not be convex, the QP must be); the objective's curvature is added exactly (it is convex).
-  bool hessian(const Vec& u, const Eigen::Matrix<S, NE, 1>& lambda_E, const Eigen::Matrix<S, NI, 1>& lambda_I,
-               Eigen::Matrix<S, NX, NX>& H) const {
-    const Vec x = from_scaled(u);
+  bool hessian(const Vec& u, const MultE& lambda_E, const MultI& lambda_I, Hess& H) const {
+    Eval e;
+    return pass<Pass::hessian>(from_scaled(u), e, &lambda_E, &lambda_I, &H);
+  }
+
+  // The same in the unscaled variables x (Jacobians and gradient with respect to x).
+  bool evaluate_unscaled(const Vec& x, Eval& e) const {
+    return pass<Pass::jacobians>(x, e, nullptr, nullptr, nullptr);
+  }
+
+ private:
+  enum class Pass { values, jacobians, hessian };
+
+  void scale_derivatives(Eval& e) const {
     const Vec r = radius();
-    H.setZero();
+    e.grad = e.grad.cwiseProduct(r);
+    e.JE = e.JE * r.asDiagonal();
+    e.JI = e.JI * r.asDiagonal();
+  }
+
+  // One pass over the steps at the unscaled x: values always; unscaled Jacobians and
+  // gradient unless mode is values; and for mode hessian, H in scaled variables.
+  template <Pass mode>
+  bool pass(const Vec& x, Eval& e, const MultE* lambda_E, const MultI* lambda_I, Hess* H) const {
+    constexpr bool derivatives = mode != Pass::values;
+    constexpr bool curvature = mode == Pass::hessian;
+    e.f = S(0);
+    if (derivatives) {
+      e.JE.setZero();
+      e.JI.setZero();
+      e.grad.setZero();
+    }
+    const Vec r = radius();
+    if (curvature) H->setZero();
     typename Mlp<S, PModel>::Input in;
     typename Mlp<S, PModel>::Output p, wp;
     typename Mlp<S, PModel>::Jacobian Jp;
@@ -203,80 +245,43 @@ struct FootstepNlp {
     Eigen::Matrix<S, 4, 4> Hp, Hm, W;
     for (int n = 0; n < N; ++n) {
       const Vec2 sn = state(x, n);
+      const Vec2 next = state(x, n + 1);  // the goal for n = N - 1
       in << sn(0), sn(1), x(action_index(n)), x(action_index(n) + 1);
-      wp << S(0), -lambda_E(2 * n), -lambda_E(2 * n + 1);
-      if (P.evaluate(in, p, Jp, wp, Hp) != Status::solved) return false;
-      W = Hp;
-      if (margin_on) {
-        wm << -lambda_I(n);
-        if (M.evaluate(in, m, Jm, wm, Hm) != Status::solved) return false;
-        W += Hm;
-      }
-      // Variables of this step: s_n (absent for n = 0) then a_n, in scaled units.
-      const int first = n == 0 ? 2 : 0;
-      const int k0 = n == 0 ? action_index(0) : state_index(n);
-      Eigen::Matrix<S, 4, 1> rs;
-      rs << (n == 0 ? S(0) : r(state_index(n))), (n == 0 ? S(0) : r(state_index(n) + 1)), r(action_index(n)),
-          r(action_index(n) + 1);
-      W = rs.asDiagonal() * W * rs.asDiagonal();
-      if (!W.allFinite()) return false;
-      if (first == 0) {
-        Eigen::Matrix<S, 4, 1> ev;
-        Eigen::Matrix<S, 4, 4> V;
-        symmetric_eigen<S, 4>(W, ev, V);  // unconverged is still fine: V ev V' stays PD
-        ev = ev.cwiseMax(hessian_floor);
-        H.template block<4, 4>(k0, k0) += V * ev.asDiagonal() * V.transpose();
+      Status ps;
+      if constexpr (curvature) {
+        wp << S(0), -(*lambda_E)(2 * n), -(*lambda_E)(2 * n + 1);
+        ps = P.evaluate(in, p, Jp, wp, Hp);
+      } else if constexpr (derivatives) {
+        ps = P.evaluate(in, p, Jp);
       } else {
-        Eigen::Matrix<S, 2, 1> ev;
-        Eigen::Matrix<S, 2, 2> V;
-        symmetric_eigen<S, 2>(W.template block<2, 2>(2, 2), ev, V);
-        ev = ev.cwiseMax(hessian_floor);
-        H.template block<2, 2>(k0, k0) += V * ev.asDiagonal() * V.transpose();
+        ps = P.evaluate(in, p);
       }
-    }
-    if (objective == PlannerObjective::state) {
-      // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0, s_N are data.
-      const S q[2] = {S(6.25), S(0.25)};
-      for (int n = 0; n < N; ++n) {
-        for (int c = 0; c < 2; ++c) {
-          const int i = state_index(n) + c, j = state_index(n + 1) + c;
-          if (n + 1 < N) H(j, j) += S(2) * q[c] * r(j) * r(j);
-          if (n > 0) H(i, i) += S(2) * q[c] * r(i) * r(i);
-          if (n > 0 && n + 1 < N) {
-            H(i, j) -= S(2) * q[c] * r(i) * r(j);
-            H(j, i) -= S(2) * q[c] * r(i) * r(j);
-          }
-        }
-      }
-    }
-    return H.allFinite();
-  }
-
-  bool evaluate_unscaled(const Vec& x, NlpEvaluation<S, NX, NE, NI>& e) const {
-    e.JE.setZero();
-    e.JI.setZero();
-    e.grad.setZero();
-    e.f = S(0);
-    typename Mlp<S, PModel>::Input in;
-    typename Mlp<S, PModel>::Output p;
-    typename Mlp<S, PModel>::Jacobian Jp;
-    typename Mlp<S, MModel>::Output m;
-    typename Mlp<S, MModel>::Jacobian Jm;
-    for (int n = 0; n < N; ++n) {
-      const Vec2 sn = state(x, n);
-      in << sn(0), sn(1), x(action_index(n)), x(action_index(n) + 1);
-      if (P.evaluate(in, p, Jp) != Status::solved) return false;
-      // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1} (the goal for n = N - 1).
-      const Vec2 next = state(x, n + 1);
+      if (ps != Status::solved) return false;
+      // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1}.
       e.cE.template segment<2>(2 * n) = p.template tail<2>() - next;
-      if (n > 0) e.JE.template block<2, 2>(2 * n, state_index(n)) = Jp.template block<2, 2>(1, 0);
-      e.JE.template block<2, 2>(2 * n, action_index(n)) = Jp.template block<2, 2>(1, 2);
-      if (n + 1 < N) e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
+      if (derivatives) {
+        if (n > 0) e.JE.template block<2, 2>(2 * n, state_index(n)) = Jp.template block<2, 2>(1, 0);
+        e.JE.template block<2, 2>(2 * n, action_index(n)) = Jp.template block<2, 2>(1, 2);
+        if (n + 1 < N) e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
+      }
+      if (curvature) W = Hp;
       if (margin_on) {
-        if (M.evaluate(in, m, Jm) != Status::solved) return false;
+        Status ms;
+        if constexpr (curvature) {
+          wm << -(*lambda_I)(n);
+          ms = M.evaluate(in, m, Jm, wm, Hm);
+        } else if constexpr (derivatives) {
+          ms = M.evaluate(in, m, Jm);
+        } else {
+          ms = M.evaluate(in, m);
+        }
+        if (ms != Status::solved) return false;
         e.cI(n) = m(0) - epsilon;
-        if (n > 0) e.JI.template block<1, 2>(n, state_index(n)) = Jm.template block<1, 2>(0, 0);
-        e.JI.template block<1, 2>(n, action_index(n)) = Jm.template block<1, 2>(0, 2);
+        if (derivatives) {
+          if (n > 0) e.JI.template block<1, 2>(n, state_index(n)) = Jm.template block<1, 2>(0, 0);
+          e.JI.template block<1, 2>(n, action_index(n)) = Jm.template block<1, 2>(0, 2);
+        }
+        if (curvature) W += Hm;
       } else {
         e.cI(n) = S(1);  // switched off: a constant, always satisfied row
       }
@@ -284,11 +289,60 @@ struct FootstepNlp {
         const Vec2 d = sn - next;
         const Vec2 Hd(S(6.25) * d(0), S(0.25) * d(1));
         e.f += d.dot(Hd);
-        if (n > 0) e.grad.template segment<2>(state_index(n)) += S(2) * Hd;
-        if (n + 1 < N) e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
+        if (derivatives) {
+          if (n > 0) e.grad.template segment<2>(state_index(n)) += S(2) * Hd;
+          if (n + 1 < N) e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
+        }
+      }
+      if constexpr (curvature) {
+        if (!add_step_curvature(n, r, W, *H)) return false;
       }
     }
-    return e.cE.allFinite() && e.cI.allFinite();
+    if constexpr (curvature) add_objective_curvature(r, *H);
+    if (!e.cE.allFinite() || !e.cI.allFinite() || !std::isfinite(e.f)) return false;
+    return !curvature || H->allFinite();
+  }
+
+  // Step n's net curvature W (in the unscaled (s_n, a_n)), scaled and floored, into H.
+  bool add_step_curvature(int n, const Vec& r, Eigen::Matrix<S, 4, 4>& W, Hess& H) const {
+    // Variables of this step: s_n (absent for n = 0) then a_n, in scaled units.
+    const int k0 = n == 0 ? action_index(0) : state_index(n);
+    Eigen::Matrix<S, 4, 1> rs;
+    rs << (n == 0 ? S(0) : r(state_index(n))), (n == 0 ? S(0) : r(state_index(n) + 1)), r(action_index(n)),
+        r(action_index(n) + 1);
+    W = rs.asDiagonal() * W * rs.asDiagonal();
+    if (!W.allFinite()) return false;
+    if (n > 0) {
+      Eigen::Matrix<S, 4, 1> ev;
+      Eigen::Matrix<S, 4, 4> V;
+      symmetric_eigen<S, 4>(W, ev, V);  // unconverged is still fine: V ev V' stays PD
+      ev = ev.cwiseMax(hessian_floor);
+      H.template block<4, 4>(k0, k0) += V * ev.asDiagonal() * V.transpose();
+    } else {
+      Eigen::Matrix<S, 2, 1> ev;
+      Eigen::Matrix<S, 2, 2> V;
+      symmetric_eigen<S, 2>(W.template block<2, 2>(2, 2), ev, V);
+      ev = ev.cwiseMax(hessian_floor);
+      H.template block<2, 2>(k0, k0) += V * ev.asDiagonal() * V.transpose();
+    }
+    return true;
+  }
+
+  // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0, s_N are data.
+  void add_objective_curvature(const Vec& r, Hess& H) const {
+    if (objective != PlannerObjective::state) return;
+    const S q[2] = {S(6.25), S(0.25)};
+    for (int n = 0; n < N; ++n) {
+      for (int c = 0; c < 2; ++c) {
+        const int i = state_index(n) + c, j = state_index(n + 1) + c;
+        if (n + 1 < N) H(j, j) += S(2) * q[c] * r(j) * r(j);
+        if (n > 0) H(i, i) += S(2) * q[c] * r(i) * r(i);
+        if (n > 0 && n + 1 < N) {
+          H(i, j) -= S(2) * q[c] * r(i) * r(j);
+          H(j, i) -= S(2) * q[c] * r(i) * r(j);
+        }
+      }
+    }
   }
 };
 

@@ -67,6 +67,25 @@ struct has_hessian<P, std::void_t<decltype(std::declval<const P&>().hessian(
                           std::declval<const Eigen::Matrix<typename P::Scalar, P::NI, 1>&>(),
                           std::declval<Eigen::Matrix<typename P::Scalar, P::NX, P::NX>&>()))>>
     : std::true_type {};
+// Does Problem provide evaluate_values(x, e) (f, c_E, c_I only: line-search trials)?
+template <class P, class = void>
+struct has_values : std::false_type {};
+template <class P>
+struct has_values<P, std::void_t<decltype(std::declval<const P&>().evaluate_values(
+                         std::declval<const Eigen::Matrix<typename P::Scalar, P::NX, 1>&>(),
+                         std::declval<NlpEvaluation<typename P::Scalar, P::NX, P::NE, P::NI>&>()))>>
+    : std::true_type {};
+// Does Problem provide evaluate_with_hessian(x, lambda_E, lambda_I, e, H) (both in one pass)?
+template <class P, class = void>
+struct has_fused : std::false_type {};
+template <class P>
+struct has_fused<P, std::void_t<decltype(std::declval<const P&>().evaluate_with_hessian(
+                        std::declval<const Eigen::Matrix<typename P::Scalar, P::NX, 1>&>(),
+                        std::declval<const Eigen::Matrix<typename P::Scalar, P::NE, 1>&>(),
+                        std::declval<const Eigen::Matrix<typename P::Scalar, P::NI, 1>&>(),
+                        std::declval<NlpEvaluation<typename P::Scalar, P::NX, P::NE, P::NI>&>(),
+                        std::declval<Eigen::Matrix<typename P::Scalar, P::NX, P::NX>&>()))>>
+    : std::true_type {};
 
 // The QP subproblems as QpSolver problem sources (fmp/qp/problem.hpp), read in place.
 // Regular: min 1/2 d'Bd + grad'd  s.t.  J_E d = -c_E (rows l = u),  J_I d >= -c_I,
@@ -184,11 +203,20 @@ class SqpSolver {
     bool warm_qp = false;
     bool identity_step = false;   // exact Hessian: after a failed line search, one step with B = I
     int elastic_run = 0;          // consecutive elastic iterations
+    bool ev_full = true;          // w.ev holds grad f and the Jacobians at x (not only values)
+    bool hessian_ready = false;   // exact: w.B already is the Hessian at x, current multipliers
     Scalar run_viol = Scalar(0);  // l1 violation when the current elastic run started
     for (int it = 0;; ++it) {
       res.iterations = it;
       res.elastic_iterations = elastic_its;
       res.penalty = nu;
+      // After a values-only trial: the derivatives at the accepted x (with the Hessian for the
+      // multipliers the next QP uses, in the same pass, when the problem can).
+      if (!ev_full) {
+        if (!full_evaluation(prob, w, exact && !identity_step, hessian_ready))
+          return finish(w, res, Status::numerical_failure, it, elastic_its);
+        ev_full = true;
+      }
       // Converged with the current multipliers?
       if ((it > 0 || start.has_multipliers) && converged(w, set, res)) return finish(w, res, Status::solved, it, elastic_its);
       if (it >= set.max_iter) return finish(w, res, Status::iteration_limit, it, elastic_its);
@@ -198,9 +226,10 @@ class SqpSolver {
         if (identity_step) {
           w.B.setIdentity();
           identity_step = false;
-        } else if (!exact_hessian(prob, w)) {
+        } else if (!hessian_ready && !exact_hessian(prob, w)) {
           return finish(w, res, Status::numerical_failure, it, elastic_its);
         }
+        hessian_ready = false;
       }
       // ---- QP subproblem ----
       const Scalar viol = violation_l1(w.ev);
@@ -286,7 +315,7 @@ class SqpSolver {
         // Armijo test) would repeat the same iteration until max_iter (seen in float).
         if (alpha * dn <= min_step) break;
         for (int i = 0; i < NX; ++i) w.xt(i) = std::min(std::max(w.x(i) + alpha * w.d(i), w.xl(i)), w.xu(i));
-        if (evaluate(prob, w.xt, w.trial)) {
+        if (evaluate_trial(prob, w.xt, w.trial)) {
           const Scalar phi = wf * w.trial.f + wv * violation_l1(w.trial);
           if (phi <= phi0 + set.armijo * alpha * D) {
             accepted = true;
@@ -312,11 +341,17 @@ class SqpSolver {
         continue;
       }
       // ---- damped BFGS on grad L with the new multipliers ----
-      w.s = w.xt - w.x;
-      w.gl = lagrangian_gradient(w.trial, w) - lagrangian_gradient(w.ev, w);
-      w.y = w.gl;
+      constexpr bool values_only = sqp_detail::has_values<Problem>::value;
+      if (!exact) {
+        if (values_only && !evaluate(prob, w.xt, w.trial))  // BFGS needs grad L at the trial now
+          return finish(w, res, Status::numerical_failure, it + 1, elastic_its);
+        w.s = w.xt - w.x;
+        w.gl = lagrangian_gradient(w.trial, w) - lagrangian_gradient(w.ev, w);
+        w.y = w.gl;
+      }
       w.x = w.xt;
       w.ev = w.trial;
+      ev_full = exact ? !values_only : true;
       if (!exact) bfgs_update(w, scale_first);
     }
   }
@@ -345,6 +380,31 @@ class SqpSolver {
       static_cast<void>(w);
       return false;
     }
+  }
+  // A line-search trial: values only when the problem offers that, else a full evaluation.
+  static bool evaluate_trial(const Problem& prob, const Vec& x, Eval& e) {
+    if constexpr (sqp_detail::has_values<Problem>::value) {
+      if (!prob.evaluate_values(x, e)) return false;
+      return std::isfinite(e.f) && e.cE.allFinite() && e.cI.allFinite();
+    } else {
+      return evaluate(prob, x, e);
+    }
+  }
+  // Derivatives at w.x into w.ev; with_hessian (and a problem that can): also w.B, in one pass.
+  static bool full_evaluation(const Problem& prob, Workspace& w, bool with_hessian, bool& hessian_ready) {
+    hessian_ready = false;
+    if constexpr (sqp_detail::has_fused<Problem>::value) {
+      if (with_hessian) {
+        if (!prob.evaluate_with_hessian(w.x, w.lE, w.lI, w.ev, w.B) || !w.B.allFinite()) return false;
+        if (!(std::isfinite(w.ev.f) && w.ev.grad.allFinite() && w.ev.JE.allFinite() && w.ev.JI.allFinite()))
+          return false;
+        w.B = Scalar(0.5) * (w.B + w.B.transpose());
+        hessian_ready = true;
+        return true;
+      }
+    }
+    static_cast<void>(with_hessian);
+    return evaluate(prob, w.x, w.ev);
   }
   static bool evaluate(const Problem& prob, const Vec& x, Eval& e) {
     if (!prob.evaluate(x, e)) return false;
