@@ -15,10 +15,11 @@ include(Catch)
 add_library(fmp_test_main STATIC test_main.cpp)
 target_link_libraries(fmp_test_main PUBLIC Catch2::Catch2)
 
-# fmp_add_test(NAME SOURCES a.cpp b.cpp LIBS x y [LABELS l1 l2]): a Catch2 executable whose
-# test cases are registered one by one with ctest.
+# fmp_add_test(NAME SOURCES a.cpp b.cpp LIBS x y [LABELS l1 l2] [PREFIX p]): a Catch2
+# executable whose test cases are registered one by one with ctest (names prefixed by p, for
+# a second build of the same sources).
 function(fmp_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE fmp_test_main ${T_LIBS})
   target_compile_definitions(${name} PRIVATE
@@ -27,7 +28,7 @@ function(fmp_add_test name)
   # catch_discover_tests flattens list arguments: escape the separators so every label survives.
   set(labels unit ${T_LABELS})
   string(REPLACE ";" "\\;" labels "${labels}")
-  catch_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  catch_discover_tests(${name} TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
   set_property(GLOBAL APPEND PROPERTY FMP_TEST_TARGETS ${name})
 endfunction()
 

@@ -56,6 +56,9 @@
 // ~2.4 us with the default x86-64 (SSE2) flags and ~1.4 us with -march=x86-64-v3
 // (benchmarks/mlp.cmake). The Jacobian is reverse mode, one sweep per output, so its cost
 // grows with the number of outputs (the 1-output margin net is cheaper).
+// On a target where Eigen has no SIMD (Cortex-M) the evaluations use scalar loop kernels
+// instead (MlpNetwork::loop_kernels); Cortex-M7, float, QEMU -icount: forward ~19k
+// instructions, + Jacobian ~46k, + Jacobian + Hessian ~72k (Eigen's products: 29k, 70k, 149k).
 #pragma once
 #include <Eigen/Core>
 #include <array>
@@ -65,6 +68,121 @@
 #include "fmp/status.hpp"
 
 namespace fmp {
+
+namespace mlp_detail {
+// Scalar kernels over the row-major weights. Written out because Eigen's coefficient-wise
+// products on a target without SIMD (Cortex-M) reload every operand per multiply-add and
+// keep one accumulator; here each loaded weight or input is used several times from a
+// register. The sums run over k in order, as Eigen's scalar code does.
+
+// y = W x + b, W: Rows x Cols (row-major). Four rows at a time: x(k) is loaded once for
+// four multiply-adds.
+template <int Rows, int Cols, typename S>
+inline void affine(const S* __restrict W, const S* __restrict b, const S* __restrict x,
+                   S* __restrict y) noexcept {
+  constexpr int blocked = Rows / 4 * 4;
+  for (int i = 0; i < blocked; i += 4) {
+    const S* w = W + i * Cols;
+    S s0(0), s1(0), s2(0), s3(0);
+    for (int k = 0; k < Cols; ++k) {
+      const S xk = x[k];
+      s0 += w[k] * xk;
+      s1 += w[Cols + k] * xk;
+      s2 += w[2 * Cols + k] * xk;
+      s3 += w[3 * Cols + k] * xk;
+    }
+    y[i] = s0 + b[i];
+    y[i + 1] = s1 + b[i + 1];
+    y[i + 2] = s2 + b[i + 2];
+    y[i + 3] = s3 + b[i + 3];
+  }
+  for (int i = blocked; i < Rows; ++i) {  // remainder rows (and small output layers)
+    const S* w = W + i * Cols;
+    S s(0);
+    for (int k = 0; k < Cols; ++k) s += w[k] * x[k];
+    y[i] = s + b[i];
+  }
+}
+
+// Y = W' G, W: Rows x Cols (row-major), G: Rows x N (row-major, N right-hand sides):
+// dot products down four columns of W at a time, so each weight loaded from a row serves N
+// multiply-adds and each G(i, n) four. Row j of Y (N values) goes to out(j, row) as soon as
+// it is complete, so the caller can scale, store or consume it without a Y buffer.
+template <int Rows, int Cols, int N, typename S, typename Sink>
+inline void transposed(const S* __restrict W, const S* __restrict G, Sink&& out) noexcept {
+  constexpr int blocked = Cols / 4 * 4;
+  for (int j = 0; j < blocked; j += 4) {
+    S s0[N] = {}, s1[N] = {}, s2[N] = {}, s3[N] = {};
+    for (int i = 0; i < Rows; ++i) {
+      const S* w = W + i * Cols + j;
+      const S* g = G + i * N;
+      for (int n = 0; n < N; ++n) {
+        const S gn = g[n];
+        s0[n] += w[0] * gn;
+        s1[n] += w[1] * gn;
+        s2[n] += w[2] * gn;
+        s3[n] += w[3] * gn;
+      }
+    }
+    out(j, static_cast<const S*>(s0));
+    out(j + 1, static_cast<const S*>(s1));
+    out(j + 2, static_cast<const S*>(s2));
+    out(j + 3, static_cast<const S*>(s3));
+  }
+  for (int j = blocked; j < Cols; ++j) {
+    S s[N] = {};
+    for (int i = 0; i < Rows; ++i)
+      for (int n = 0; n < N; ++n) s[n] += W[i * Cols + j] * G[i * N + n];
+    out(j, static_cast<const S*>(s));
+  }
+}
+
+// T = W B (B: Cols x N, T: Rows x N, both row-major) and, WithValue, z = W x + b in the same
+// pass (forward-mode tangents). Two rows at a time: each loaded B(k, :) and x(k) serves two
+// rows, each loaded weight N + 1 multiply-adds.
+template <int Rows, int Cols, int N, bool WithValue = true, typename S>
+inline void affine_tangent(const S* __restrict W, const S* __restrict b, const S* __restrict x,
+                           const S* __restrict B, S* __restrict z, S* __restrict T) noexcept {
+  constexpr int blocked = Rows / 2 * 2;
+  for (int i = 0; i < blocked; i += 2) {
+    const S* w0 = W + i * Cols;
+    const S* w1 = w0 + Cols;
+    S s0(0), s1(0);
+    S t0[N] = {}, t1[N] = {};
+    for (int k = 0; k < Cols; ++k) {
+      const S a0 = w0[k], a1 = w1[k];
+      if constexpr (WithValue) {
+        s0 += a0 * x[k];
+        s1 += a1 * x[k];
+      }
+      for (int n = 0; n < N; ++n) {
+        t0[n] += a0 * B[k * N + n];
+        t1[n] += a1 * B[k * N + n];
+      }
+    }
+    if constexpr (WithValue) {
+      z[i] = s0 + b[i];
+      z[i + 1] = s1 + b[i + 1];
+    }
+    for (int n = 0; n < N; ++n) {
+      T[i * N + n] = t0[n];
+      T[(i + 1) * N + n] = t1[n];
+    }
+  }
+  for (int i = blocked; i < Rows; ++i) {
+    const S* w = W + i * Cols;
+    S s(0);
+    S t[N] = {};
+    for (int k = 0; k < Cols; ++k) {
+      if constexpr (WithValue) s += w[k] * x[k];
+      for (int n = 0; n < N; ++n) t[n] += w[k] * B[k * N + n];
+    }
+    if constexpr (WithValue) z[i] = s + b[i];
+    for (int n = 0; n < N; ++n) T[i * N + n] = t[n];
+  }
+}
+
+}  // namespace mlp_detail
 
 // Sizes and parameter offsets of a network shape.
 template <int In, int Out, int Width, int Depth>
@@ -110,9 +228,49 @@ class MlpNetwork {
       : params_(params), in_offset_(in_offset), in_scale_(in_scale), out_offset_(out_offset),
         out_scale_(out_scale) {}
 
+  // Which implementation evaluate() uses: Eigen's (vectorised) products where Eigen has SIMD
+  // for Scalar (x86-64, aarch64), the scalar loop kernels of mlp_detail where it has none
+  // (Cortex-M: there the lazy products reload every operand per multiply-add, ~5-6
+  // instructions per multiply-add, the loops ~2-3). Same formulas, same summation order up to
+  // floating-point reassociation. FMP_MLP_LOOP_KERNELS=0/1 forces one (tests use 1 on the host
+  // so that the loop kernels are exercised there too).
+#ifdef FMP_MLP_LOOP_KERNELS
+  static constexpr bool loop_kernels = FMP_MLP_LOOP_KERNELS != 0;
+#else
+  static constexpr bool loop_kernels = !Eigen::internal::packet_traits<Scalar>::Vectorizable;
+#endif
+
   // Forward pass. Returns bad_input for a non-finite x (y is then still computed and may be
   // non-finite), numerical_failure if y is non-finite, solved otherwise.
   Status evaluate(const Input& x, Output& y) const noexcept {
+    if constexpr (loop_kernels) return evaluate_loops(x, y);
+    else return evaluate_eigen(x, y);
+  }
+
+  // Forward pass and J = dy/dx (reverse mode).
+  Status evaluate(const Input& x, Output& y, Jacobian& J) const noexcept {
+    if constexpr (loop_kernels) return evaluate_loops(x, y, J);
+    else return evaluate_eigen(x, y, J);
+  }
+
+  // Forward pass, J = dy/dx, and the Hessian H = d^2 (w'y) / dx^2 of one weighted sum of
+  // the outputs (what a Lagrangian needs: w = the multipliers of the rows that use y).
+  // Forward mode: the tangents T_l = dz_l/dx_s of every hidden layer give J at once, and
+  //   d^2 phi / dx_s^2 = sum_l T_l' diag(a_l .* f''(z_l)) T_l,   a_l = d phi / d h_l,
+  // because between the elementwise nonlinearities everything is affine.
+  // Cost: about Width * Width * In multiply-adds more than the forward pass (4->64->64,
+  // double, this machine: ~3 us, vs ~1-2 us for forward + reverse-mode Jacobian).
+  Status evaluate(const Input& x, Output& y, Jacobian& J, const Output& w,
+                  Eigen::Matrix<Scalar, In, In>& H) const noexcept {
+    if constexpr (loop_kernels) return evaluate_loops(x, y, J, w, H);
+    else return evaluate_eigen(x, y, J, w, H);
+  }
+
+  const Scalar* params() const noexcept { return params_; }
+
+ private:
+  // Eigen products (see loop_kernels).
+  Status evaluate_eigen(const Input& x, Output& y) const noexcept {
     Hidden h;
     Hidden z;
     Hidden unused;
@@ -131,8 +289,7 @@ class MlpNetwork {
     return check(x, y);
   }
 
-  // Forward pass and J = dy/dx (reverse mode, one sweep per output).
-  Status evaluate(const Input& x, Output& y, Jacobian& J) const noexcept {
+  Status evaluate_eigen(const Input& x, Output& y, Jacobian& J) const noexcept {
     Derivatives d;  // f'(z_l), column l for hidden layer l
     Hidden h;
     Hidden z;
@@ -172,15 +329,8 @@ class MlpNetwork {
     return check(x, y);
   }
 
-  // Forward pass, J = dy/dx, and the Hessian H = d^2 (w'y) / dx^2 of one weighted sum of
-  // the outputs (what a Lagrangian needs: w = the multipliers of the rows that use y).
-  // Forward mode: the tangents T_l = dz_l/dx_s of every hidden layer give J at once, and
-  //   d^2 phi / dx_s^2 = sum_l T_l' diag(a_l .* f''(z_l)) T_l,   a_l = d phi / d h_l,
-  // because between the elementwise nonlinearities everything is affine.
-  // Cost: about Width * Width * In multiply-adds more than the forward pass (4->64->64,
-  // double, this machine: ~3 us, vs ~1-2 us for forward + reverse-mode Jacobian).
-  Status evaluate(const Input& x, Output& y, Jacobian& J, const Output& w,
-                  Eigen::Matrix<Scalar, In, In>& H) const noexcept {
+  Status evaluate_eigen(const Input& x, Output& y, Jacobian& J, const Output& w,
+                        Eigen::Matrix<Scalar, In, In>& H) const noexcept {
     using Tangent = Eigen::Matrix<Scalar, Width, In>;
     Tangent T[Depth];  // dz_l / dx_s
     Tangent DT;        // scratch: a diagonal scaling of some T_l
@@ -232,9 +382,155 @@ class MlpNetwork {
     return check(x, y);
   }
 
-  const Scalar* params() const noexcept { return params_; }
+  // The same three evaluations with the loop kernels of mlp_detail (see loop_kernels).
+  Status evaluate_loops(const Input& x, Output& y) const noexcept {
+    const Input xs = scale_input(x);
+    Hidden h;
+    Hidden z;
+    Hidden unused;
+    mlp_detail::affine<Width, In>(weight(0), bias_ptr(0), xs.data(), z.data());
+    mlp_detail::apply_activation<Act, false>(z.array(), h.array(), unused.array());
+    for (int l = 1; l < Depth; ++l) {
+      mlp_detail::affine<Width, Width>(weight(l), bias_ptr(l), h.data(), z.data());
+      mlp_detail::apply_activation<Act, false>(z.array(), h.array(), unused.array());
+    }
+    Output ys;
+    mlp_detail::affine<Out, Width>(weight(Depth), bias_ptr(Depth), h.data(), ys.data());
+    unscale_output(ys, y);
+    return check(x, y);
+  }
 
- private:
+  // Jacobian: reverse mode as above, but all outputs in one sweep.
+  Status evaluate_loops(const Input& x, Output& y, Jacobian& J) const noexcept {
+    // One buffer holds h and z in the forward pass, then the adjoints G of the reverse sweep
+    // (Width x Out, row-major: row i holds d y_s / d z_l(i) for every output); a second G
+    // is needed only for Depth > 2.
+    constexpr int adjoint_size = Width * Out;
+    constexpr int forward_size = 2 * Width;
+    constexpr int work_size = (adjoint_size > forward_size ? adjoint_size : forward_size) +
+                              (Depth > 2 ? adjoint_size : 0);
+    Scalar work[work_size];
+    Eigen::Map<Hidden> h(work);
+    Eigen::Map<Hidden> z(work + Width);
+    const Input xs = scale_input(x);
+    Derivatives d;  // f'(z_l), column l for hidden layer l
+    mlp_detail::affine<Width, In>(weight(0), bias_ptr(0), xs.data(), z.data());
+    mlp_detail::apply_activation<Act, true>(z.array(), h.array(), d.col(0).array());
+    for (int l = 1; l < Depth; ++l) {
+      mlp_detail::affine<Width, Width>(weight(l), bias_ptr(l), h.data(), z.data());
+      mlp_detail::apply_activation<Act, true>(z.array(), h.array(), d.col(l).array());
+    }
+    Output ys;
+    mlp_detail::affine<Out, Width>(weight(Depth), bias_ptr(Depth), h.data(), ys.data());
+    unscale_output(ys, y);
+
+    // Reverse sweep: each weight loaded serves Out multiply-adds. W_l' G is consumed row by
+    // row as the transposed product delivers it: scaled by f'(z_{l-1}) into the next G, or
+    // (l = 1) straight into R = W_0' G_0 = (d y_s / d x_s)'.
+    Scalar* g = work;
+    const Scalar* const w_last = weight(Depth);
+    for (int i = 0; i < Width; ++i)
+      for (int k = 0; k < Out; ++k) g[i * Out + k] = w_last[k * Width + i] * d(i, Depth - 1);
+    Eigen::Matrix<Scalar, In, Out> R;
+    if constexpr (Depth == 1) {
+      mlp_detail::transposed<Width, In, Out>(weight(0), g, [&](int j, const Scalar* r) {
+        for (int k = 0; k < Out; ++k) R(j, k) = r[k];
+      });
+    } else {
+      for (int l = Depth - 1; l >= 2; --l) {  // Depth > 2 only
+        Scalar* const next = g == work ? work + work_size - adjoint_size : work;
+        mlp_detail::transposed<Width, Width, Out>(weight(l), g, [&](int j, const Scalar* r) {
+          for (int k = 0; k < Out; ++k) next[j * Out + k] = r[k] * d(j, l - 1);
+        });
+        g = next;
+      }
+      R.setZero();
+      const Scalar* const w0 = weight(0);
+      mlp_detail::transposed<Width, Width, Out>(weight(1), g, [&](int j, const Scalar* r) {
+        for (int k = 0; k < Out; ++k) {
+          const Scalar g0 = r[k] * d(j, 0);
+          for (int n = 0; n < In; ++n) R(n, k) += w0[j * In + n] * g0;
+        }
+      });
+    }
+    for (int k = 0; k < Out; ++k) {
+      const Scalar os = out_scale_[k];
+      for (int j = 0; j < In; ++j) J(k, j) = os * R(j, k) / in_scale_[j];
+    }
+    return check(x, y);
+  }
+
+  // Hessian: as above, with T_0 = W_0 read from the weights, and z_l computed in the same
+  // pass over W_l as T_l = W_l diag(f'(z_{l-1})) T_{l-1}.
+  Status evaluate_loops(const Input& x, Output& y, Jacobian& J, const Output& w,
+                        Eigen::Matrix<Scalar, In, In>& H) const noexcept {
+    // Row-major Width x In: row i is the gradient of z_l(i), In contiguous values.
+    using Tangent =
+        Eigen::Matrix<Scalar, Width, In, In == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    // T_0 = W_0 is read from the weights; T_l, l >= 1, is stored (T[l - 1]).
+    Tangent T[Depth > 1 ? Depth - 1 : 1];
+    Tangent DT;          // diag(f'(z_{l-1})) T_{l-1}: the tangents of h_l
+    Derivatives d1, d2;  // f'(z_l), f''(z_l)
+    Hidden h, z;
+    const auto tangent = [&](int l) -> const Scalar* {
+      return l == 0 ? weight(0) : T[l - 1].data();
+    };
+    const auto scale_rows = [&](int l) {  // DT = diag(d1.col(l)) T_l
+      const Scalar* t = tangent(l);
+      for (int i = 0; i < Width; ++i)
+        for (int n = 0; n < In; ++n) DT(i, n) = d1(i, l) * t[i * In + n];
+    };
+    const Input xs = scale_input(x);
+    mlp_detail::affine<Width, In>(weight(0), bias_ptr(0), xs.data(), z.data());
+    mlp_detail::apply_activation<Act, true>(z.array(), h.array(), d1.col(0).array());
+    mlp_detail::second_derivative<Act>(z.array(), h.array(), d1.col(0).array(),
+                                       d2.col(0).array());
+    for (int l = 1; l < Depth; ++l) {
+      scale_rows(l - 1);
+      // One pass over W_l gives z_l and T_l = W_l DT together.
+      mlp_detail::affine_tangent<Width, Width, In>(weight(l), bias_ptr(l), h.data(), DT.data(),
+                                                   z.data(), T[l - 1].data());
+      mlp_detail::apply_activation<Act, true>(z.array(), h.array(), d1.col(l).array());
+      mlp_detail::second_derivative<Act>(z.array(), h.array(), d1.col(l).array(),
+                                         d2.col(l).array());
+    }
+    Output ys;
+    mlp_detail::affine<Out, Width>(weight(Depth), bias_ptr(Depth), h.data(), ys.data());
+    unscale_output(ys, y);
+    scale_rows(Depth - 1);
+    Eigen::Matrix<Scalar, Out, In, In == 1 ? Eigen::ColMajor : Eigen::RowMajor> Js;
+    mlp_detail::affine_tangent<Out, Width, In, false, Scalar>(
+        weight(Depth), nullptr, nullptr, DT.data(), nullptr, Js.data());  // Js = W_last DT
+    for (int k = 0; k < Out; ++k)
+      for (int j = 0; j < In; ++j) J(k, j) = out_scale_[k] * Js(k, j) / in_scale_[j];
+    // Reverse sweep for a_l = d phi / d h_l, accumulating each layer's curvature.
+    Output ws;
+    for (int k = 0; k < Out; ++k) ws(k) = w(k) * out_scale_[k];
+    Hidden& a = h;  // h and z are free now
+    Hidden& g = z;
+    const auto store_a = [&](int j, const Scalar* r) { a(j) = r[0]; };
+    mlp_detail::transposed<Out, Width, 1>(weight(Depth), ws.data(), store_a);
+    Scalar Hs[In][In] = {};  // upper triangle
+    for (int l = Depth - 1; l >= 0; --l) {
+      // Hs += T_l' diag(a .* f''(z_l)) T_l, one rank-1 update per row of T_l.
+      const Scalar* t = tangent(l);
+      for (int i = 0; i < Width; ++i, t += In) {
+        const Scalar gi = a(i) * d2(i, l);
+        for (int q = 0; q < In; ++q) {
+          const Scalar u = gi * t[q];
+          for (int p = 0; p <= q; ++p) Hs[p][q] += t[p] * u;
+        }
+      }
+      if (l > 0) {
+        g = a.cwiseProduct(d1.col(l));
+        mlp_detail::transposed<Width, Width, 1>(weight(l), g.data(), store_a);
+      }
+    }
+    for (int i = 0; i < In; ++i)
+      for (int j = i; j < In; ++j) H(i, j) = H(j, i) = Hs[i][j] / (in_scale_[i] * in_scale_[j]);
+    return check(x, y);
+  }
+
   using Hidden = Eigen::Matrix<Scalar, Width, 1>;
   using Derivatives = Eigen::Matrix<Scalar, Width, Depth>;
 
@@ -255,6 +551,10 @@ class MlpNetwork {
   LastW last_weight() const noexcept { return LastW(params_ + Shape::weight_offset(Depth)); }
   HiddenB bias(int l) const noexcept { return HiddenB(params_ + Shape::bias_offset(l)); }
   LastB last_bias() const noexcept { return LastB(params_ + Shape::bias_offset(Depth)); }
+
+  // W_l (row-major, fan_out x fan_in) and b_l in the flat parameter array, for the loops.
+  const Scalar* weight(int l) const noexcept { return params_ + Shape::weight_offset(l); }
+  const Scalar* bias_ptr(int l) const noexcept { return params_ + Shape::bias_offset(l); }
 
   Input scale_input(const Input& x) const noexcept {
     Input xs;

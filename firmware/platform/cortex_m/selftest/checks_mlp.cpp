@@ -116,6 +116,14 @@ void measure_mlp(Meter& m) {
   m.measure("forward+jacobian", [&] { st = net.evaluate(x, y, J); });
   keep(st);
   keep(J);
+  // The planner's Lagrangian overload: forward + J + Hessian of w'y (forward-mode tangents).
+  typename Net::Output w;
+  w << T(0.5), T(-1.0), T(2.0);
+  Eigen::Matrix<T, 4, 4> H;
+  m.measure("forward+jacobian+hessian", [&] { st = net.evaluate(x, y, J, w, H); });
+  keep(st);
+  keep(J);
+  keep(H);
 }
 
 }  // namespace
