@@ -14,8 +14,10 @@
 //    violation and the problem is declared Status::infeasible (x = least-violation point).
 //  - Convergence: |grad L|_inf <= tol_opt max(1, |multipliers|_inf), complementarity likewise,
 //    max violation <= tol_feas.
-// Cost per iteration: one evaluation per line-search trial, one QP setup (O(n^3) Cholesky of B,
-// n = NX; elastic QPs: n = NX + NE + NI) and solve; the BFGS update is O(n^2).
+// Cost per iteration: one evaluation per line-search trial (values only when the problem has
+// evaluate_values), the derivatives at the accepted point (with the exact Hessian in the same
+// pass when it has evaluate_with_hessian), one QP setup (O(n^3) Cholesky of B, n = NX;
+// elastic QPs: n = NX + NE + NI) and solve; the BFGS update is O(n^2).
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
