@@ -178,52 +178,66 @@ TEST_CASE("the cold-start guess is a heuristic inside the box, not a solution", 
 
 TEST_CASE("the NLP's Hessian is the Lagrangian's, projected only where it is not convex", "[planner][hessian]") {
   using Nlp = FootstepPlanner<double, 3>::Nlp;
+  using MultE = Eigen::Matrix<double, Nlp::NE, 1>;
+  using MultI = Eigen::Matrix<double, Nlp::NI, 1>;
+  using Hess = Eigen::Matrix<double, Nlp::NX, Nlp::NX>;
   Nlp nlp;
   nlp.s0 = {1.0, 0.2};
   nlp.goal = {1.1, 0.8};
   const auto u = Nlp::to_scaled(FootstepPlanner<double, 3>::initial_guess(nlp.s0, nlp.goal));
-  Eigen::Matrix<double, Nlp::NE, 1> lE;
-  Eigen::Matrix<double, Nlp::NI, 1> lI;
-  for (int i = 0; i < Nlp::NE; ++i) lE(i) = 0.3 * std::sin(1.0 + i);
-  for (int i = 0; i < Nlp::NI; ++i) lI(i) = 0.5 + 0.2 * i;
-  // grad L = grad f - JE' lE - JI' lI, differenced centrally in the scaled variables.
-  auto grad_l = [&](const Nlp::Vec& v) {
-    NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> e;
-    REQUIRE(nlp.evaluate(v, e));
-    return Nlp::Vec(e.grad - e.JE.transpose() * lE - e.JI.transpose() * lI);
-  };
-  Eigen::Matrix<double, Nlp::NX, Nlp::NX> fd;
-  const double h = 1e-6;
-  for (int j = 0; j < Nlp::NX; ++j) {
-    Nlp::Vec up = u, um = u;
-    up(j) += h;
-    um(j) -= h;
-    fd.col(j) = (grad_l(up) - grad_l(um)) / (2 * h);
-  }
-  for (const auto objective : {PlannerObjective::state, PlannerObjective::none}) {
-    nlp.objective = objective;
-    if (objective == PlannerObjective::none) {
+  // Dense multipliers; sparse ones (the nets of rows with zero multipliers add no curvature,
+  // and the NLP then skips their Hessian pass: an inactive margin row, a step whose dynamics
+  // rows are both zero); and all zero (a cold start's iteration 0: no net is run for H).
+  MultE lE_dense, lE_sparse = MultE::Zero();
+  MultI lI_dense, lI_sparse = MultI::Zero();
+  for (int i = 0; i < Nlp::NE; ++i) lE_dense(i) = 0.3 * std::sin(1.0 + i);
+  for (int i = 0; i < Nlp::NI; ++i) lI_dense(i) = 0.5 + 0.2 * i;
+  lE_sparse.head<2>() = lE_dense.head<2>();  // step 0 only (steps 1 and 2: zero)
+  lE_sparse(5) = lE_dense(5);               // step 2: one of its two rows
+  lI_sparse(1) = lI_dense(1);               // margin rows 0 and 2 inactive
+  const std::pair<MultE, MultI> patterns[] = {{lE_dense, lI_dense}, {lE_sparse, lI_sparse}, {MultE::Zero(), MultI::Zero()}};
+  for (const auto& [lE, lI] : patterns) {
+    // grad L = grad f - JE' lE - JI' lI, differenced centrally in the scaled variables.
+    auto grad_l = [&](const Nlp::Vec& v) {
+      NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> e;
+      REQUIRE(nlp.evaluate(v, e));
+      return Nlp::Vec(e.grad - e.JE.transpose() * lE - e.JI.transpose() * lI);
+    };
+    for (const auto objective : {PlannerObjective::state, PlannerObjective::none}) {
+      nlp.objective = objective;
+      Hess fd;
+      const double h = 1e-6;
       for (int j = 0; j < Nlp::NX; ++j) {
         Nlp::Vec up = u, um = u;
         up(j) += h;
         um(j) -= h;
         fd.col(j) = (grad_l(up) - grad_l(um)) / (2 * h);
       }
+      // Without the projection (floor -inf) it is the exact Hessian ...
+      nlp.hessian_floor = -std::numeric_limits<double>::infinity();
+      Hess H;
+      REQUIRE(nlp.hessian(u, lE, lI, H));
+      CHECK((H - fd).cwiseAbs().maxCoeff() <= 1e-5 * std::max(1.0, fd.cwiseAbs().maxCoeff()));
+      // ... and with it, positive definite, never below the floor, and equal to the exact one
+      // in the directions where that is already convex enough (the difference is PSD).
+      nlp.hessian_floor = 1e-3;
+      Hess Hp;
+      REQUIRE(nlp.hessian(u, lE, lI, Hp));
+      const Eigen::SelfAdjointEigenSolver<Hess> eig(Hp);
+      CHECK(eig.eigenvalues().minCoeff() >= 1e-3 * (1 - 1e-9));
+      const Eigen::SelfAdjointEigenSolver<Hess> diff(Hp - H);
+      CHECK(diff.eigenvalues().minCoeff() >= -1e-9);
+      // The fused pass gives the same H and the same evaluation as the separate calls.
+      NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> ef, es;
+      Hess Hf;
+      REQUIRE(nlp.evaluate_with_hessian(u, lE, lI, ef, Hf));
+      REQUIRE(nlp.evaluate(u, es));
+      CHECK((Hf - Hp).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, Hp.cwiseAbs().maxCoeff()));
+      CHECK((ef.JE - es.JE).cwiseAbs().maxCoeff() <= 1e-12);
+      CHECK((ef.JI - es.JI).cwiseAbs().maxCoeff() <= 1e-12);
+      CHECK((ef.cE - es.cE).cwiseAbs().maxCoeff() <= 1e-14);
+      CHECK(std::abs(ef.f - es.f) <= 1e-14);
     }
-    // Without the projection (floor -inf) it is the exact Hessian ...
-    nlp.hessian_floor = -std::numeric_limits<double>::infinity();
-    Eigen::Matrix<double, Nlp::NX, Nlp::NX> H;
-    REQUIRE(nlp.hessian(u, lE, lI, H));
-    CHECK((H - fd).cwiseAbs().maxCoeff() <= 1e-5 * std::max(1.0, fd.cwiseAbs().maxCoeff()));
-    // ... and with it, positive definite, never below the floor, and equal to the exact one
-    // in the directions where that is already convex enough (the difference is PSD).
-    nlp.hessian_floor = 1e-3;
-    Eigen::Matrix<double, Nlp::NX, Nlp::NX> Hp;
-    REQUIRE(nlp.hessian(u, lE, lI, Hp));
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Nlp::NX, Nlp::NX>> eig(Hp);
-    CHECK(eig.eigenvalues().minCoeff() >= 1e-3 * (1 - 1e-9));
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Nlp::NX, Nlp::NX>> diff(Hp - H);
-    CHECK(diff.eigenvalues().minCoeff() >= -1e-9);
   }
 }
 

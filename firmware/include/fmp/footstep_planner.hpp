@@ -205,6 +205,18 @@ struct FootstepNlp {
   // projected onto {eigenvalues >= hessian_floor} (a 4 x 4 eigendecomposition; the model need
   // not be convex, the QP must be); the objective's curvature is added exactly (it is convex).
   bool hessian(const Vec& u, const MultE& lambda_E, const MultI& lambda_I, Hess& H) const {
+    if (lambda_E.isZero(S(0)) && (lambda_I.isZero(S(0)) || !margin_on)) {
+      // No net curvature (e.g. a cold start's iteration 0): the floor and the objective only.
+      const Vec r = radius();
+      H.setZero();
+      Eigen::Matrix<S, 4, 4> W;
+      for (int n = 0; n < N; ++n) {
+        W.setZero();
+        if (!add_step_curvature(n, r, W, H)) return false;
+      }
+      add_objective_curvature(r, H);
+      return H.allFinite();
+    }
     Eval e;
     return pass<Pass::hessian>(from_scaled(u), e, &lambda_E, &lambda_I, &H);
   }
@@ -239,18 +251,22 @@ struct FootstepNlp {
     const Vec r = radius();
     if (curvature) H->setZero();
     typename Mlp<S, PModel>::Input in;
-    typename Mlp<S, PModel>::Output p, wp;
+    typename Mlp<S, PModel>::Output p, wp = Mlp<S, PModel>::Output::Zero();
     typename Mlp<S, PModel>::Jacobian Jp;
-    typename Mlp<S, MModel>::Output m, wm;
+    typename Mlp<S, MModel>::Output m, wm = Mlp<S, MModel>::Output::Zero();
     typename Mlp<S, MModel>::Jacobian Jm;
     Eigen::Matrix<S, 4, 4> Hp, Hm, W;
     for (int n = 0; n < N; ++n) {
       const Vec2 sn = state(x, n);
       const Vec2 next = state(x, n + 1);  // the goal for n = N - 1
       in << sn(0), sn(1), x(action_index(n)), x(action_index(n) + 1);
+      // A net whose rows all have zero multipliers adds no curvature: its Jacobian alone
+      // (reverse mode) is about 40 % cheaper than the Hessian pass (e.g. an inactive margin
+      // row, or every row at a cold start's iteration 0).
       Status ps;
-      if constexpr (curvature) {
-        wp << S(0), -(*lambda_E)(2 * n), -(*lambda_E)(2 * n + 1);
+      if constexpr (curvature) wp << S(0), -(*lambda_E)(2 * n), -(*lambda_E)(2 * n + 1);
+      const bool p_curvature = curvature && !wp.isZero(S(0));
+      if (p_curvature) {
         ps = P.evaluate(in, p, Jp, wp, Hp);
       } else if constexpr (derivatives) {
         ps = P.evaluate(in, p, Jp);
@@ -265,12 +281,16 @@ struct FootstepNlp {
         e.JE.template block<2, 2>(2 * n, action_index(n)) = Jp.template block<2, 2>(1, 2);
         if (n + 1 < N) e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
       }
-      if (curvature) W = Hp;
+      if (curvature) {
+        if (p_curvature) W = Hp;
+        else W.setZero();
+      }
       if (margin_on) {
         Status ms;
-        if constexpr (curvature) {
-          wm << -(*lambda_I)(n);
+        if constexpr (curvature) wm << -(*lambda_I)(n);
+        if (curvature && wm(0) != S(0)) {
           ms = M.evaluate(in, m, Jm, wm, Hm);
+          W += Hm;
         } else if constexpr (derivatives) {
           ms = M.evaluate(in, m, Jm);
         } else {
@@ -282,7 +302,6 @@ struct FootstepNlp {
           if (n > 0) e.JI.template block<1, 2>(n, state_index(n)) = Jm.template block<1, 2>(0, 0);
           e.JI.template block<1, 2>(n, action_index(n)) = Jm.template block<1, 2>(0, 2);
         }
-        if (curvature) W += Hm;
       } else {
         e.cI(n) = S(1);  // switched off: a constant, always satisfied row
       }
