@@ -63,6 +63,47 @@ TEMPLATE_TEST_CASE("SQP declares an infeasible NLP infeasible at the least-viola
   CHECK(r.elastic_iterations >= 1);
 }
 
+TEMPLATE_TEST_CASE("SQP early abandon: after elastic iterations with the violation still high",
+                   "[sqp][infeasible]", float, double) {
+  using P = Infeasible<TestType>;
+  using Solver = fmp::SqpSolver<P>;
+  static typename Solver::Workspace ws;
+  typename Solver::Result full, r;
+  const Eigen::Matrix<TestType, 2, 1> x0(TestType(0.5), TestType(0.5));
+  fmp::SqpSettings<TestType> s;
+  REQUIRE(Solver::solve(P{}, s, x0, ws, full) == fmp::Status::infeasible);  // off by default
+  REQUIRE(full.iterations > 3);
+  // Where the solve stands at the first iteration k after an elastic one.
+  fmp::SqpSettings<TestType> capped;
+  typename Solver::Result at3;
+  int k = 1;
+  for (; k < full.iterations; ++k) {
+    capped.max_iter = k;
+    REQUIRE(Solver::solve(P{}, capped, x0, ws, at3) == fmp::Status::iteration_limit);
+    if (at3.elastic_iterations >= 1) break;
+  }
+  REQUIRE(k < full.iterations);
+  REQUIRE(at3.max_violation > TestType(0.1));
+  // Abandon at iteration k after that many elastic iterations with that much violation left.
+  s.abandon_iter = k;
+  s.abandon_elastic = at3.elastic_iterations;
+  s.abandon_violation = at3.max_violation;
+  CHECK(Solver::solve(P{}, s, x0, ws, r) == fmp::Status::infeasible);
+  CHECK(r.iterations == k);
+  CHECK(r.x == at3.x);
+  // A threshold above what is left, or more elastic iterations than there were: no abandon,
+  // the same verdict and point as without the rule.
+  const int e3 = at3.elastic_iterations;
+  const double v3 = static_cast<double>(at3.max_violation);
+  for (const auto& [elastic, violation] : {std::pair<int, double>{e3, 2 * v3}, {e3 + 1, v3}}) {
+    s.abandon_elastic = elastic;
+    s.abandon_violation = TestType(violation);
+    CHECK(Solver::solve(P{}, s, x0, ws, r) == fmp::Status::infeasible);
+    CHECK(r.iterations == full.iterations);
+    CHECK(r.x == full.x);
+  }
+}
+
 TEST_CASE("SQP iteration cap and time budget (fake clock)", "[sqp][limits]") {
   using P = hs::Nlp<double, hs::HS100>;
   using Solver = fmp::SqpSolver<P>;
@@ -106,6 +147,9 @@ TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
   s.tol_infeasible = -1; bad(s); s = {};
   s.tol_infeasible = nan; bad(s); s = {};
   s.hessian = static_cast<fmp::SqpHessian>(7); bad(s); s = {};
+  s.abandon_iter = 0; bad(s); s = {};
+  s.abandon_elastic = -1; bad(s); s = {};
+  s.abandon_violation = nan; bad(s); s = {};
   // The exact Hessian is asked of a problem that has none.
   s.hessian = fmp::SqpHessian::exact;
   CHECK(Solver::solve(P{}, s, P::x0(), ws, r) == fmp::Status::bad_settings);
@@ -224,8 +268,8 @@ TEST_CASE("values-only trials and the fused evaluation give the same iterates as
     CHECK(fast.lambda_E.isApprox(plain.lambda_E, 1e-10));
     CHECK(values >= fast.iterations);  // every trial is values-only
     if (hess == fmp::SqpHessian::exact) {
-      CHECK(fused >= fast.iterations - 1);  // after each accepted trial
-      CHECK(full == 1);                     // only the start point
+      CHECK(fused >= fast.iterations);  // the start point and after each accepted trial
+      CHECK(full == 0);                 // never the plain evaluation
     } else {
       CHECK(fused == 0);
       CHECK(full == 1 + fast.iterations);   // BFGS needs grad L at each accepted trial

@@ -81,6 +81,12 @@ struct PlannerSettings {
     // median of 5 iterations instead of 25 and 1 iteration limit instead of 21.
     s.hessian = SqpHessian::exact;
     s.max_iter = 100;
+    // Infeasibility verdicts sooner: a least-violation point is taken as reached when the
+    // linearised violation can fall by at most 0.1 % (SQP default 1e-6), or after 3 elastic
+    // iterations that cut it by less than 2 % (default 6). On 1000 random N = 4 tasks (state
+    // objective, double): the same 568 solved, mean solve time -18 %, p99 -22 %.
+    s.tol_infeasible = Scalar(1e-3);
+    s.stall_iters = 3;
     // In float the networks' rounding noise keeps the scaled stationarity near sqrt(eps)
     // (3.5e-4); asking for exactly that stalls the line search on some targets (seen on
     // the Cortex-M7), so float asks for 1e-3. Double keeps the SQP's default.
@@ -517,6 +523,14 @@ class FootstepPlanner {
       }
       SqpSettings<Scalar> again = settings_.sqp;
       again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
+      // A restart that is elastic in each of its first 3 iterations with at least 80 % of the
+      // first verdict's violation left is abandoned (it is heading for the same least-violation
+      // point): on the 206 SQP-infeasible tasks of 1000 random N = 4 tasks this cut the
+      // restarts' iterations by 21 % and lost none of the 19 that they solve (nor any with
+      // the objective off, or in float; abandoning after 2 elastic iterations lost 2-3).
+      again.abandon_iter = 3;
+      again.abandon_elastic = 3;
+      again.abandon_violation = Scalar(0.8) * result_.max_violation;
       const std::uint64_t spent = clock.now_us() - t0;
       bool time_left = true;
       if (again.time_budget_us > 0) {

@@ -196,7 +196,10 @@ class SqpSolver {
       w.B = Scalar(0.5) * (start.B + start.B.transpose());
       scale_first = false;
     }
-    if (!evaluate(prob, w.x, w.ev)) return finish(w, res, Status::numerical_failure, 0, 0);
+    // Exact Hessian: the start's Hessian (for its multipliers, zero on a cold start) comes from
+    // the same pass as the first evaluation when the problem can do both at once.
+    bool hessian_ready = false;  // exact: w.B already is the Hessian at x, current multipliers
+    if (!full_evaluation(prob, w, exact, hessian_ready)) return finish(w, res, Status::numerical_failure, 0, 0);
     Scalar nu = set.penalty_init;
     if (start.has_multipliers) nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w)), set.penalty_max);
     w.qp_result.active.clear();
@@ -206,7 +209,6 @@ class SqpSolver {
     bool identity_step = false;   // exact Hessian: after a failed line search, one step with B = I
     int elastic_run = 0;          // consecutive elastic iterations
     bool ev_full = true;          // w.ev holds grad f and the Jacobians at x (not only values)
-    bool hessian_ready = false;   // exact: w.B already is the Hessian at x, current multipliers
     Scalar run_viol = Scalar(0);  // l1 violation when the current elastic run started
     for (int it = 0;; ++it) {
       res.iterations = it;
@@ -222,6 +224,8 @@ class SqpSolver {
       // Converged with the current multipliers?
       if ((it > 0 || start.has_multipliers) && converged(w, set, res)) return finish(w, res, Status::solved, it, elastic_its);
       if (it >= set.max_iter) return finish(w, res, Status::iteration_limit, it, elastic_its);
+      if (it == set.abandon_iter && elastic_its >= set.abandon_elastic && violation_inf(w, w.ev) >= set.abandon_violation)
+        return finish(w, res, Status::infeasible, it, elastic_its);
       if (set.time_budget_us > 0 && clock.now_us() - t0 >= set.time_budget_us)
         return finish(w, res, Status::time_limit, it, elastic_its);
       if (exact) {
@@ -326,6 +330,9 @@ class SqpSolver {
         }
         alpha *= Scalar(0.5);
       }
+#ifdef FMP_SQP_TRACE
+      std::fprintf(stderr, "it %d elastic %d viol %.3e f %.9e alpha %.4g |d| %.3e nu %.3g stat %.2e\n", it, int(elastic), double(viol), double(w.ev.f), double(alpha), double(dn), double(nu), double(res.stationarity));
+#endif
       if (!accepted) {
         // No decrease along d (e.g. rounding at the solution): accept if converged, else
         // restart the Hessian approximation; twice in a row is a failure.
@@ -397,8 +404,7 @@ class SqpSolver {
     hessian_ready = false;
     if constexpr (sqp_detail::has_fused<Problem>::value) {
       if (with_hessian) {
-        if (!prob.evaluate_with_hessian(w.x, w.lE, w.lI, w.ev, w.B) || !w.B.allFinite()) return false;
-        if (!(std::isfinite(w.ev.f) && w.ev.grad.allFinite() && w.ev.JE.allFinite() && w.ev.JI.allFinite()))
+        if (!prob.evaluate_with_hessian(w.x, w.lE, w.lI, w.ev, w.B) || !w.B.allFinite() || !finite(w.ev))
           return false;
         w.B = Scalar(0.5) * (w.B + w.B.transpose());
         hessian_ready = true;
@@ -408,8 +414,8 @@ class SqpSolver {
     static_cast<void>(with_hessian);
     return evaluate(prob, w.x, w.ev);
   }
-  static bool evaluate(const Problem& prob, const Vec& x, Eval& e) {
-    if (!prob.evaluate(x, e)) return false;
+  static bool evaluate(const Problem& prob, const Vec& x, Eval& e) { return prob.evaluate(x, e) && finite(e); }
+  static bool finite(const Eval& e) {
     return std::isfinite(e.f) && e.grad.allFinite() && e.cE.allFinite() && e.JE.allFinite() &&
            e.cI.allFinite() && e.JI.allFinite();
   }

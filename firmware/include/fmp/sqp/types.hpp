@@ -69,12 +69,20 @@ struct SqpSettings {
   Scalar tol_infeasible = Scalar(1e-6);
   int stall_iters = 6;
   Scalar stall_reduction = Scalar(0.02);
+  // Early abandon (off unless abandon_violation is finite): at iteration abandon_iter, a solve
+  // that has spent at least abandon_elastic iterations in elastic mode and whose max violation
+  // is still >= abandon_violation stops with Status::infeasible. For a second attempt at a
+  // problem already declared infeasible: it is heading for the same least-violation point.
+  int abandon_iter = 3;
+  int abandon_elastic = 2;
+  Scalar abandon_violation = std::numeric_limits<Scalar>::infinity();
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
 };
 
 template <typename Scalar>
 Status validate(const SqpSettings<Scalar>& s) {
   if (s.max_iter < 1 || s.max_backtracks < 1 || s.stall_iters < 0) return Status::bad_settings;
+  if (s.abandon_iter < 1 || s.abandon_elastic < 0 || std::isnan(s.abandon_violation)) return Status::bad_settings;
   if (s.hessian != SqpHessian::bfgs && s.hessian != SqpHessian::exact) return Status::bad_settings;
   if (!(s.stall_reduction >= Scalar(0) && s.stall_reduction < Scalar(1))) return Status::bad_settings;
   if (!(s.tol_infeasible >= Scalar(0) && s.tol_infeasible < Scalar(1))) return Status::bad_settings;
