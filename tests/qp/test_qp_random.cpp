@@ -96,6 +96,28 @@ TEMPLATE_TEST_CASE("QP random strictly convex: KKT holds, warm start is ~free", 
   }
 }
 
+// H = [dense block, 0; 0, diagonal] (an elastic QP's shape: its slacks have a diagonal
+// block), which the factorisation exploits; also with zeros on that diagonal (semidefinite).
+TEMPLATE_TEST_CASE("QP random with a trailing diagonal block of H: KKT holds", "[qp][random]", float, double) {
+  static fmp::QpSolver<TestType, NV, NE, NI> s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.1, 2);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 4 + trial % 7, ne = trial % 3, ni = 2 + trial % 11;
+    const int lead = 1 + trial % (n - 1);  // rows lead.. form the diagonal block
+    P<TestType> p = random_qp<TestType>(rng, n, ne, ni, n);
+    for (int i = lead; i < n; ++i) {
+      for (int j = 0; j < n; ++j) p.H(i, j) = p.H(j, i) = TestType(0);
+      p.H(i, i) = (trial % 4 == 3 && i == n - 1) ? TestType(0) : TestType(U(rng));
+    }
+    INFO("trial " << trial << " n " << n << " block from " << lead);
+    REQUIRE(s.setup(p, {}) == fmp::Status::solved);
+    fmp::QpResult<TestType, NV, NE, NI> r;
+    REQUIRE(s.solve(r) == fmp::Status::solved);
+    expect_kkt(p, r);
+  }
+}
+
 TEMPLATE_TEST_CASE("QP random semidefinite (rank-deficient H, LP-like): KKT holds",
                    "[qp][random][psd]", float, double) {
   static fmp::QpSolver<TestType, NV, NE, NI> s;

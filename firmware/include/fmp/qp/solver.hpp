@@ -148,19 +148,24 @@ class QpSolver {
     }
     // Positive definite? Otherwise proximal iterations with G = H + rho I.
     const Scalar dmax = std::max(max_diag(w), std::numeric_limits<Scalar>::min());
+    const int kd = trailing_diagonal_start(w);
     if (s.prox_rho > Scalar(0)) {
       w.rho = s.prox_rho;
     } else {
       w.rho = Scalar(0);
-      if (!cholesky(w, Scalar(0), s.pd_tol * dmax)) w.rho = std::sqrt(eps()) * std::max(Scalar(1), dmax);
+      if (!cholesky(w, Scalar(0), s.pd_tol * dmax, kd)) w.rho = std::sqrt(eps()) * std::max(Scalar(1), dmax);
     }
-    if (w.rho > Scalar(0) && !cholesky(w, w.rho, Scalar(0))) return Status::bad_input;  // not convex
+    if (w.rho > Scalar(0) && !cholesky(w, w.rho, Scalar(0), kd)) return Status::bad_input;  // not convex
     // L^{-T}, the starting J, into the strict upper triangle of HLt and Linv_diag (L is in
-    // J, scratch).
+    // J, scratch). Rows kd.. of L are diagonal, and so are those of L^{-1}.
     const Mat& L = w.J;
     for (int c = 0; c < n; ++c) {
       w.Linv_diag(c) = Scalar(1) / L(c, c);
       for (int i = c + 1; i < n; ++i) {
+        if (i >= kd) {
+          w.HLt(c, i) = Scalar(0);
+          continue;
+        }
         Scalar sum = Scalar(0) - L(i, c) * w.Linv_diag(c);
         for (int k = c + 1; k < i; ++k) sum -= L(i, k) * w.HLt(c, k);
         w.HLt(c, i) = sum / L(i, i);  // (L^{-1})(i, c) stored transposed
@@ -226,9 +231,22 @@ class QpSolver {
     for (int i = 0; i < w.n; ++i) m = std::max(m, std::abs(w.HLt(i, i)));
     return m;
   }
+  // The first row of H's trailing diagonal block: rows kd..n-1 have no off-diagonal entry
+  // (e.g. the slacks of an elastic QP). n if there is none.
+  static int trailing_diagonal_start(const Workspace& w) {
+    int kd = w.n;
+    while (kd > 0) {
+      bool diagonal = true;
+      for (int j = 0; j < kd - 1 && diagonal; ++j) diagonal = w.HLt(kd - 1, j) == Scalar(0);
+      if (!diagonal) break;
+      --kd;
+    }
+    return kd;
+  }
   // L L' = H + shift I, L lower triangular, computed into J (scratch until a solve starts
-  // from J = L^{-T}); false when a pivot is <= thr (or not finite).
-  static bool cholesky(Workspace& w, Scalar shift, Scalar thr) {
+  // from J = L^{-T}); false when a pivot is <= thr (or not finite). Rows kd.. of H (and so
+  // of L) are diagonal: their columns need no elimination.
+  static bool cholesky(Workspace& w, Scalar shift, Scalar thr, int kd) {
     const int n = w.n;
     Mat& L = w.J;
     L.setZero();
@@ -238,7 +256,7 @@ class QpSolver {
       if (!(d > thr) || !std::isfinite(d)) return false;
       const Scalar ljj = std::sqrt(d);
       L(j, j) = ljj;
-      for (int i = j + 1; i < n; ++i) {
+      for (int i = j + 1; i < kd; ++i) {
         Scalar v = w.HLt(i, j);
         for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
         L(i, j) = v / ljj;
