@@ -82,11 +82,13 @@ struct PlannerSettings {
     s.hessian = SqpHessian::exact;
     s.max_iter = 100;
     // Infeasibility verdicts sooner: a least-violation point is taken as reached when the
-    // linearised violation can fall by at most 0.1 % (SQP default 1e-6), or after 3 elastic
+    // linearised violation can fall by at most 0.1 % (SQP default 1e-6), or after 4 elastic
     // iterations that cut it by less than 2 % (default 6). On 1000 random N = 4 tasks (state
-    // objective, double): the same 568 solved, mean solve time -18 %, p99 -22 %.
+    // objective, double): the same 568 solved, mean solve time -20 %, p99 -23 %; Table I
+    // (evaluate --tasks 1000) valid plans within one task of before in every margin cell
+    // (3 elastic iterations lost two in N3 state).
     s.tol_infeasible = Scalar(1e-3);
-    s.stall_iters = 3;
+    s.stall_iters = 4;
     // In float the networks' rounding noise keeps the scaled stationarity near sqrt(eps)
     // (3.5e-4); asking for exactly that stalls the line search on some targets (seen on
     // the Cortex-M7), so float asks for 1e-3. Double keeps the SQP's default.
