@@ -65,9 +65,10 @@ struct PlannerSettings {
   Scalar precheck_slack = Scalar(0.02);
   // Cold solves only (margin constraints on): when the SQP declares the task infeasible, solve
   // once more from FootstepPlanner::restart_guess (within what is left of the time budget).
-  // On 400 random N = 4 tasks this turned 2.5-2.75 % of the tasks from infeasible into solved,
-  // and roughly doubled the mean and tripled the 99th-percentile cold solve time (bench_planner,
-  // double, state objective, p99 2.6 ms off, 5.2 ms on).
+  // On 400 random N = 4 tasks this turned 2.5-2.75 % of the tasks from infeasible into solved;
+  // it costs 40 % of the mean and 50 % of the 99th-percentile cold solve time (bench_planner,
+  // double, state objective: p99 2.1 ms off, 3.3 ms on). A restart heading for the first
+  // verdict's least-violation point is abandoned early (run(), SqpSettings::abandon_*).
   bool restart_on_infeasible = true;
   // Iteration cap of that restart (at most sqp.max_iter). A restart that does not solve within
   // it keeps the first verdict (infeasible): it only ever adds solved plans, and this bounds
