@@ -11,13 +11,16 @@
 //    is solved instead.
 //    A pure feasibility QP (no objective term) measures the best linearised violation
 //    reduction; when it is ~0 at a point with nonzero violation, x is a stationary point of the
-//    violation and the problem is declared Status::infeasible (x = least-violation point).
+//    violation and the problem is declared Status::infeasible (x = least-violation point);
+//    so is a run of stall_iters elastic iterations that hardly reduce it, and (optional,
+//    SqpSettings::abandon_*) a solve still elastic and far from feasible at an early iteration.
 //  - Convergence: |grad L|_inf <= tol_opt max(1, |multipliers|_inf), complementarity likewise,
 //    max violation <= tol_feas.
 // Cost per iteration: one evaluation per line-search trial (values only when the problem has
 // evaluate_values), the derivatives at the accepted point (with the exact Hessian in the same
-// pass when it has evaluate_with_hessian), one QP setup (O(n^3) Cholesky of B, n = NX;
-// elastic QPs: n = NX + NE + NI) and solve; the BFGS update is O(n^2).
+// pass when it has evaluate_with_hessian; also at the start point), one QP setup (O(n^3)
+// Cholesky of B, n = NX; elastic QPs: n = NX + NE + NI, but their slacks' diagonal block
+// costs O(n)) and solve; the BFGS update is O(n^2).
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
