@@ -187,7 +187,7 @@ TEST_CASE("the NLP's Hessian is the Lagrangian's, projected only where it is not
   const auto u = Nlp::to_scaled(FootstepPlanner<double, 3>::initial_guess(nlp.s0, nlp.goal));
   // Dense multipliers; sparse ones (the nets of rows with zero multipliers add no curvature,
   // and the NLP then skips their Hessian pass: an inactive margin row, a step whose dynamics
-  // rows are both zero); and all zero (a cold start's iteration 0: no net is run for H).
+  // rows are both zero); and all zero (a cold start's iteration 0: no net Hessian pass).
   MultE lE_dense, lE_sparse = MultE::Zero();
   MultI lI_dense, lI_sparse = MultI::Zero();
   for (int i = 0; i < Nlp::NE; ++i) lE_dense(i) = 0.3 * std::sin(1.0 + i);

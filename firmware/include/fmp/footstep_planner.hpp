@@ -214,18 +214,6 @@ struct FootstepNlp {
   // projected onto {eigenvalues >= hessian_floor} (a 4 x 4 eigendecomposition; the model need
   // not be convex, the QP must be); the objective's curvature is added exactly (it is convex).
   bool hessian(const Vec& u, const MultE& lambda_E, const MultI& lambda_I, Hess& H) const {
-    if (lambda_E.isZero(S(0)) && (lambda_I.isZero(S(0)) || !margin_on)) {
-      // No net curvature (e.g. a cold start's iteration 0): the floor and the objective only.
-      const Vec r = radius();
-      H.setZero();
-      Eigen::Matrix<S, 4, 4> W;
-      for (int n = 0; n < N; ++n) {
-        W.setZero();
-        if (!add_step_curvature(n, r, W, H)) return false;
-      }
-      add_objective_curvature(r, H);
-      return H.allFinite();
-    }
     Eval e;
     return pass<Pass::hessian>(from_scaled(u), e, &lambda_E, &lambda_I, &H);
   }

@@ -333,9 +333,6 @@ class SqpSolver {
         }
         alpha *= Scalar(0.5);
       }
-#ifdef FMP_SQP_TRACE
-      std::fprintf(stderr, "it %d elastic %d viol %.3e f %.9e alpha %.4g |d| %.3e nu %.3g stat %.2e\n", it, int(elastic), double(viol), double(w.ev.f), double(alpha), double(dn), double(nu), double(res.stationarity));
-#endif
       if (!accepted) {
         // No decrease along d (e.g. rounding at the solution): accept if converged, else
         // restart the Hessian approximation; twice in a row is a failure.

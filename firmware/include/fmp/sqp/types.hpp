@@ -74,7 +74,7 @@ struct SqpSettings {
   // is still >= abandon_violation stops with Status::infeasible. For a second attempt at a
   // problem already declared infeasible: it is heading for the same least-violation point.
   int abandon_iter = 3;
-  int abandon_elastic = 2;
+  int abandon_elastic = 3;
   Scalar abandon_violation = std::numeric_limits<Scalar>::infinity();
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
 };
