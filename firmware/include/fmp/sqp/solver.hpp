@@ -8,10 +8,12 @@
 //    backtracking on its directional derivative; nu >= 1.5 |lambda|_inf, never decreased.
 //  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
 //    (one slack t >= 0 per row, |c_E + J_E d| <= t_E and c_I + J_I d + t_I >= 0, weight nu)
-//    is solved instead.
-//    A pure feasibility QP (no objective term) measures the best linearised violation
-//    reduction; when it is ~0 at a point with nonzero violation, x is a stationary point of the
-//    violation and the problem is declared Status::infeasible (x = least-violation point);
+//    is solved instead. Its step is taken when it removes a tenth of the best linearised
+//    violation reduction (steering; nu is raised until it does). Only when it removes less
+//    than a tenth of the violation itself is that best reduction measured, by a pure
+//    feasibility QP (no objective term); when it is ~0 at a point with nonzero violation, x
+//    is a stationary point of the violation and the problem is declared Status::infeasible
+//    (x = least-violation point);
 //    so is a run of stall_iters elastic iterations that hardly reduce it, and (optional,
 //    SqpSettings::abandon_*) a solve still elastic and far from feasible at an early iteration.
 //  - Convergence: |grad L|_inf <= tol_opt max(1, |multipliers|_inf), complementarity likewise,
@@ -51,7 +53,8 @@ struct SqpWorkspace {
   using QpE = QpSolver<Scalar, NXE, 0, NRE>;
   typename QpE::Workspace qp{};
   typename QpE::Result qp_result{};
-  typename QpE::Result eqp_result{};
+  typename QpE::Result eqp_result{};  // elastic QP with the objective
+  typename QpE::Result fqp_result{};  // pure feasibility QP
   NlpEvaluation<Scalar, NX, NE, NI> ev{}, trial{};
   Eigen::Matrix<Scalar, NX, NX> B = Eigen::Matrix<Scalar, NX, NX>::Identity();
   Vec x = Vec::Zero(), xt = Vec::Zero(), d = Vec::Zero(), xl = Vec::Zero(), xu = Vec::Zero();
@@ -207,6 +210,7 @@ class SqpSolver {
     if (start.has_multipliers) nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w)), set.penalty_max);
     w.qp_result.active.clear();
     w.eqp_result.active.clear();
+    w.fqp_result.active.clear();
     int elastic_its = 0;
     bool warm_qp = false;
     bool identity_step = false;   // exact Hessian: after a failed line search, one step with B = I
@@ -270,37 +274,42 @@ class SqpSolver {
           elastic_run = 1;
           run_viol = viol;
         }
-        qs = solve_elastic(w, set, Scalar(1), false);
+        // The step with the objective first: when it removes at least a tenth of the
+        // violation it meets the steering test below whatever the feasibility QP would find
+        // (that can remove at most all of it), and nothing can be stationary: the feasibility
+        // QP is skipped.
+        qs = solve_elastic(w, set, w.eqp_result, nu, true);
         if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
-        const Scalar best_reduction = viol - slack_sum(w);
-        const bool stationary_violation =
-            std::sqrt(Scalar(2) * std::max(best_reduction, Scalar(0))) <= set.tol_opt * std::max(Scalar(1), viol) ||
-            best_reduction <= set.tol_infeasible * viol;
-        if (stationary_violation && viol > set.tol_feas) {
-          return finish(w, res, Status::infeasible, it, elastic_its);
-        }
-        // Then with the objective; raise nu until the step achieves a fair share of it.
-        bool ok = false;
-        while (true) {
-          qs = solve_elastic(w, set, nu, true);
+        const typename Workspace::QpE::Result* step = &w.eqp_result;
+        if (viol - slack_sum(w.eqp_result) < Scalar(0.1) * viol) {
+          // Can the linearised violation be reduced at all?
+          qs = solve_elastic(w, set, w.fqp_result, Scalar(1), false);
           if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
-          if (viol - slack_sum(w) >= Scalar(0.1) * best_reduction) {
-            ok = true;
-            break;
+          const Scalar best_reduction = viol - slack_sum(w.fqp_result);
+          const bool stationary_violation =
+              std::sqrt(Scalar(2) * std::max(best_reduction, Scalar(0))) <= set.tol_opt * std::max(Scalar(1), viol) ||
+              best_reduction <= set.tol_infeasible * viol;
+          if (stationary_violation && viol > set.tol_feas) {
+            return finish(w, res, Status::infeasible, it, elastic_its);
           }
-          if (nu >= set.penalty_max) break;
-          nu = std::min(nu * Scalar(10), set.penalty_max);
+          // Raise nu until the step achieves a fair share of the best reduction.
+          bool ok = viol - slack_sum(w.eqp_result) >= Scalar(0.1) * best_reduction;
+          while (!ok && nu < set.penalty_max) {
+            nu = std::min(nu * Scalar(10), set.penalty_max);
+            qs = solve_elastic(w, set, w.eqp_result, nu, true);
+            if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+            ok = viol - slack_sum(w.eqp_result) >= Scalar(0.1) * best_reduction;
+          }
+          if (!ok) {  // penalty at its cap: take the pure feasibility step, merit = violation
+            step = &w.fqp_result;
+            feasibility_only = true;
+          }
         }
-        if (!ok) {  // penalty at its cap: take the pure feasibility step, merit = violation
-          qs = solve_elastic(w, set, Scalar(1), false);
-          if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
-          feasibility_only = true;
-        }
-        lin_viol = slack_sum(w);
-        for (int i = 0; i < NX; ++i) w.d(i) = w.eqp_result.x(i);
-        for (int i = 0; i < NE; ++i) w.lE(i) = -(w.eqp_result.y_in(2 * i) + w.eqp_result.y_in(2 * i + 1));
-        w.lI = (-w.eqp_result.y_in.template segment<NI>(2 * NE)).cwiseMax(Scalar(0));
-        for (int i = 0; i < NX; ++i) w.z(i) = -w.eqp_result.y_bound(i);
+        lin_viol = slack_sum(*step);
+        for (int i = 0; i < NX; ++i) w.d(i) = step->x(i);
+        for (int i = 0; i < NE; ++i) w.lE(i) = -(step->y_in(2 * i) + step->y_in(2 * i + 1));
+        w.lI = (-step->y_in.template segment<NI>(2 * NE)).cwiseMax(Scalar(0));
+        for (int i = 0; i < NX; ++i) w.z(i) = -step->y_bound(i);
       }
       // ---- line search on the l1 merit ----
       const Scalar wf = feasibility_only ? Scalar(0) : Scalar(1);  // weight of f in the merit
@@ -481,7 +490,8 @@ class SqpSolver {
     return QpE::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr);
   }
   // Elastic QP. with_objective = false: pure feasibility (grad term dropped).
-  static Status solve_elastic(Workspace& w, const Settings& set, Scalar weight, bool with_objective) {
+  static Status solve_elastic(Workspace& w, const Settings& set, typename Workspace::QpE::Result& out, Scalar weight,
+                              bool with_objective) {
     Scalar bmax = Scalar(1);
     for (int i = 0; i < NX && with_objective; ++i) bmax = std::max(bmax, std::abs(w.B(i, i)));
     // The feasibility QP uses the identity metric: its reduction ~ |violation slope|^2 / 2
@@ -490,12 +500,12 @@ class SqpSolver {
     using QpE = typename Workspace::QpE;
     Status st = QpE::setup_from(w.qp, sqp_detail::ElasticQp<Scalar, NX, NE, NI>{w, weight, delta, with_objective}, set.qp);
     if (st != Status::solved) return st;
-    const auto active = w.eqp_result.active;
-    return QpE::solve(w.qp, set.qp, w.eqp_result, &active);
+    const auto active = out.active;
+    return QpE::solve(w.qp, set.qp, out, &active);
   }
-  static Scalar slack_sum(const Workspace& w) {
+  static Scalar slack_sum(const typename Workspace::QpE::Result& r) {
     Scalar s = Scalar(0);
-    for (int i = NX; i < Workspace::NXE; ++i) s += std::max(Scalar(0), w.eqp_result.x(i));
+    for (int i = NX; i < Workspace::NXE; ++i) s += std::max(Scalar(0), r.x(i));
     return s;
   }
   static void bfgs_update(Workspace& w, bool& scale_first) {
