@@ -25,6 +25,7 @@
 // proximal point method terminates finitely; an iteration cap bounds the work regardless.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -222,6 +223,13 @@ class QpSolver {
  private:
   using Mat = typename Workspace::Mat;
   static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
+  // |(a, b)|: std::hypot only when the squares would over- or underflow (it is several times
+  // slower, and Givens rotations are the QP's inner loop).
+  static Scalar norm2(Scalar a, Scalar b) {
+    const Scalar s = a * a + b * b;
+    if (s > std::numeric_limits<Scalar>::min() && s <= std::numeric_limits<Scalar>::max()) return std::sqrt(s);
+    return std::hypot(a, b);
+  }
   static bool bound_ok(Scalar lo, Scalar hi) {
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
     return !std::isnan(lo) && !std::isnan(hi) && lo != inf && hi != -inf;
@@ -312,13 +320,19 @@ class QpSolver {
   // d = J' np (after load_normal(row, sd)); returns |d2| / |d| where d2 = d(q:n).
   static Scalar compute_d(Workspace& w, int row, int sd) {
     const int n = w.n, b = bound_index(w, row);
+    // Rows are often sparse (an elastic QP's rows have one slack entry): skip np's zeros.
+    int nz[NV] = {};
+    int nnz = 0;
+    if (b < 0)
+      for (int i = 0; i < n; ++i)
+        if (w.np(i) != Scalar(0)) nz[nnz++] = i;
     Scalar all = Scalar(0), tail = Scalar(0);
     for (int k = 0; k < n; ++k) {
       Scalar v = Scalar(0);
       if (b >= 0) {
         v = Scalar(sd) * w.J(b, k);
       } else {
-        for (int i = 0; i < n; ++i) v += w.J(i, k) * w.np(i);
+        for (int m = 0; m < nnz; ++m) v += w.J(nz[m], k) * w.np(nz[m]);
       }
       w.d(k) = v;
       all += v * v;
@@ -332,7 +346,7 @@ class QpSolver {
     const int n = w.n, q = w.q;
     for (int j = n - 1; j >= q + 1; --j) {
       Scalar cc = w.d(j - 1), ss = w.d(j);
-      const Scalar h = std::hypot(cc, ss);
+      const Scalar h = norm2(cc, ss);
       if (h == Scalar(0)) continue;
       w.d(j) = Scalar(0);
       ss /= h;
@@ -345,7 +359,10 @@ class QpSolver {
         w.d(j - 1) = h;
       }
       const Scalar xny = ss / (Scalar(1) + cc);
-      for (int k = 0; k < n; ++k) {
+      const int lo = std::min(w.jlo[j - 1], w.jlo[j]), hi = std::max(w.jhi[j - 1], w.jhi[j]);
+      w.jlo[j - 1] = w.jlo[j] = static_cast<std::int16_t>(lo);
+      w.jhi[j - 1] = w.jhi[j] = static_cast<std::int16_t>(hi);
+      for (int k = lo; k <= hi; ++k) {
         const Scalar t1 = w.J(k, j - 1), t2 = w.J(k, j);
         w.J(k, j - 1) = t1 * cc + t2 * ss;
         w.J(k, j) = xny * (t1 + w.J(k, j - 1)) - t2;
@@ -362,7 +379,6 @@ class QpSolver {
   // Removes active constraint at position l: the columns after it move one to the left,
   // which leaves a subdiagonal (the old diagonal) that Givens rotations remove again.
   static void drop_active(Workspace& w, int l) {
-    const int n = w.n;
     w.state[w.act[l]] = (w.lo(w.act[l]) == w.hi(w.act[l])) ? std::int8_t(3) : std::int8_t(0);
     Scalar sub[NV];  // sub[j]: entry (j + 1, j) of R after the shift (not stored in the packing)
     for (int j = l; j < w.q - 1; ++j) {
@@ -378,7 +394,7 @@ class QpSolver {
     const int q = w.q;
     for (int j = l; j < q; ++j) {
       Scalar cc = w.R(j, j), ss = sub[j];
-      const Scalar h = std::hypot(cc, ss);
+      const Scalar h = norm2(cc, ss);
       if (h == Scalar(0)) continue;
       cc /= h;
       ss /= h;
@@ -395,7 +411,10 @@ class QpSolver {
         w.R(j, k) = t1 * cc + t2 * ss;
         w.R(j + 1, k) = xny * (t1 + w.R(j, k)) - t2;
       }
-      for (int k = 0; k < n; ++k) {
+      const int lo = std::min(w.jlo[j], w.jlo[j + 1]), hi = std::max(w.jhi[j], w.jhi[j + 1]);
+      w.jlo[j] = w.jlo[j + 1] = static_cast<std::int16_t>(lo);
+      w.jhi[j] = w.jhi[j + 1] = static_cast<std::int16_t>(hi);
+      for (int k = lo; k <= hi; ++k) {
         const Scalar t1 = w.J(k, j), t2 = w.J(k, j + 1);
         w.J(k, j) = t1 * cc + t2 * ss;
         w.J(k, j + 1) = xny * (w.J(k, j) + t1) - t2;
@@ -411,6 +430,16 @@ class QpSolver {
   static Status init_working_set(Workspace& w, const ActiveSet* warm, const Settings& s) {
     for (int c = 0; c < w.n; ++c)  // J = L^{-T}: strict upper triangle of HLt, Linv_diag
       for (int i = 0; i < w.n; ++i) w.J(i, c) = i < c ? w.HLt(i, c) : i == c ? w.Linv_diag(c) : Scalar(0);
+    for (int c = 0; c < w.n; ++c) {  // the rows each column of J can be nonzero in
+      int lo = c, hi = c;
+      for (int i = 0; i < c; ++i)
+        if (w.J(i, c) != Scalar(0)) {
+          lo = i;
+          break;
+        }
+      w.jlo[c] = static_cast<std::int16_t>(lo);
+      w.jhi[c] = static_cast<std::int16_t>(hi);
+    }
     w.R_packed.setZero();
     w.q = 0;
     w.state.fill(0);
@@ -457,7 +486,7 @@ class QpSolver {
     }
     for (int k = 0; k < n; ++k) {
       Scalar jg = Scalar(0);
-      for (int i = 0; i < n; ++i) jg += w.J(i, k) * w.g0(i);
+      for (int i = w.jlo[k]; i <= w.jhi[k]; ++i) jg += w.J(i, k) * w.g0(i);
       w.r(k) = jg;  // J' g0
     }
     // x = J1 y1 - J2 J2' g0, by columns of J (contiguous; same summation order per x_i).

@@ -9,6 +9,7 @@ namespace fmp {
 
 template <typename Scalar, int NV, int NE, int NI>
 struct QpWorkspace {
+  static_assert(NV < 32768, "row indices of J are stored as int16");
   static constexpr int NR = NE + NI;       // stored rows: equalities, general rows
   static constexpr int NC = NE + NI + NV;  // all rows; row NR + j is the bound on x_j (unit row, not stored)
   using Vec = Eigen::Matrix<Scalar, NV, 1>;
@@ -35,6 +36,10 @@ struct QpWorkspace {
   // triangular with J' N = [R; 0] for the active normals N. (setup computes L in J as
   // scratch; only L^{-T} is kept.) R is packed by columns: only its upper triangle exists.
   Mat J = Mat::Zero();
+  // Column c of J is zero outside rows jlo[c]..jhi[c] (a superset kept through the
+  // rotations): J starts upper triangular, and block diagonal where H is (an elastic QP's
+  // slacks), so early rotations touch few rows.
+  std::array<std::int16_t, NV> jlo{}, jhi{};
   Eigen::Matrix<Scalar, NV*(NV + 1) / 2, 1> R_packed = Eigen::Matrix<Scalar, NV*(NV + 1) / 2, 1>::Zero();
   Scalar& R(int i, int j) { return R_packed(j * (j + 1) / 2 + i); }  // i <= j
   Scalar R(int i, int j) const { return R_packed(j * (j + 1) / 2 + i); }
