@@ -72,8 +72,10 @@ struct PlannerSettings {
   bool restart_on_infeasible = true;
   // Iteration cap of that restart (at most sqp.max_iter). A restart that does not solve within
   // it keeps the first verdict (infeasible): it only ever adds solved plans, and this bounds
-  // what it costs on the tasks that are infeasible after all.
-  int restart_max_iter = 100;
+  // what it costs on the tasks that are infeasible after all. The restarts that solve took at
+  // most 26 iterations on 1000 random N = 4 tasks, and Table I (evaluate --tasks 1000) lost
+  // one valid plan at 40 and none at 50; 100 let one infeasible task run 8 ms.
+  int restart_max_iter = 50;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
