@@ -116,6 +116,44 @@ TEST_CASE("warm-started replanning of the same task converges at once", "[planne
   CHECK(warm.iterations <= 2);
 }
 
+TEST_CASE("a warm replan solves every task that a cold plan solves", "[planner]") {
+  // Receding horizon: from s_1 of a solved plan, with the same goal. The shifted plan can be
+  // a poor start (before the cold fallback, 3 % of such replans on random tasks ended
+  // infeasible or at the iteration cap while a cold plan solved them).
+  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
+  auto fresh = std::make_unique<FootstepPlanner<double, 4>>();
+  REQUIRE(planner->setup(PlannerSettings<double>{}) == Status::solved);
+  REQUIRE(fresh->setup(PlannerSettings<double>{}) == Status::solved);
+  std::uint64_t state = 20261213;  // splitmix64: the same tasks on every platform
+  const auto uniform = [&state](double lo, double hi) {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return lo + (hi - lo) * double(z >> 11) * 0x1.0p-53;
+  };
+  int replans = 0, fallbacks = 0;
+  for (int k = 0; k < 150; ++k) {
+    const Eigen::Vector2d s0(uniform(0.8, 1.2), uniform(-1.0, 1.0));
+    const Eigen::Vector2d goal(uniform(0.8, 1.2), uniform(-1.0, 1.0));
+    Plan<double, 4> first, warm, cold;
+    if (planner->plan(s0, goal, first) != Status::solved) continue;
+    const Eigen::Vector2d next = first.states.col(1);
+    const Status cold_st = fresh->plan(next, goal, cold);
+    const Status warm_st = planner->replan(next, goal, warm);
+    ++replans;
+    if (warm.iterations > PlannerSettings<double>{}.replan_max_iter) ++fallbacks;
+    INFO("task " << k << ": cold " << to_string(cold_st) << ", warm " << to_string(warm_st));
+    if (cold_st == Status::solved) {
+      CHECK(warm_st == Status::solved);
+      check_plan(warm, PlannerSettings<double>{}, next, goal, 1e-5);
+    }
+  }
+  CHECK(replans > 50);
+  INFO(fallbacks << " cold fallbacks in " << replans << " replans");
+  CHECK(fallbacks < replans / 5);
+}
+
 TEST_CASE("bad input and bad settings give a status and defined outputs", "[planner]") {
   auto planner = std::make_unique<FootstepPlanner<double, 3>>();
   Plan<double, 3> p;
@@ -130,6 +168,9 @@ TEST_CASE("bad input and bad settings give a status and defined outputs", "[plan
   s.restart_max_iter = 0;
   CHECK(planner->setup(s) == Status::bad_settings);
   s.restart_max_iter = 10;
+  s.replan_max_iter = 0;
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.replan_max_iter = 20;
   REQUIRE(planner->setup(s) == Status::solved);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK(planner->plan({nan, 0.5}, {1.05, 0.5}, p) == Status::bad_input);

@@ -18,6 +18,7 @@
 //   planner.replan({...}, {...}, plan);                  // warm start, shifted by one step
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -76,6 +77,14 @@ struct PlannerSettings {
   // most 26 iterations on 1000 random N = 4 tasks, and Table I (evaluate --tasks 1000) lost
   // one valid plan at 40 and none at 50; 100 let one infeasible task run 8 ms.
   int restart_max_iter = 50;
+  // Iteration cap of a warm replan (at most sqp.max_iter). One that does not solve within it,
+  // or is declared infeasible, is solved again from the cold guess (FootstepPlanner::run):
+  // the shifted plan can be a poor start for the new task. On the 568 warm replans from s_1
+  // of the solved plans of 1000 random N = 4 tasks (double), warm starts alone solved 550
+  // (p99 5.2 ms); with the fallback 566, and the cap at 100 / 50 / 30 / 20 / 15 gave p99
+  // 6.2 / 3.1 / 2.3 / 1.9 / 1.8 ms (float: 557 solved alone, 569 with the fallback, p99 1.0 ms
+  // at 100, 1.4 ms at 20).
+  int replan_max_iter = 20;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
@@ -108,7 +117,7 @@ Status validate(const PlannerSettings<Scalar>& s) {
   if (!std::isfinite(s.epsilon) || s.epsilon < Scalar(-1) || s.epsilon > Scalar(1)) return Status::bad_settings;
   if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
   if (!(s.precheck_slack == s.precheck_slack)) return Status::bad_settings;  // NaN
-  if (s.restart_max_iter < 1) return Status::bad_settings;
+  if (s.restart_max_iter < 1 || s.replan_max_iter < 1) return Status::bad_settings;
   return validate(s.sqp);
 }
 
@@ -124,7 +133,7 @@ struct Plan {
   Scalar min_margin = Scalar(0);
   Scalar max_violation = Scalar(0);
   Scalar objective = Scalar(0);
-  int iterations = 0;
+  int iterations = 0;        // SQP iterations, all attempts (a replan's cold fallback included)
   std::uint64_t solve_us = 0;
 };
 
@@ -396,7 +405,8 @@ class FootstepPlanner {
     return run(s0, goal, false, out, clock);
   }
   // Receding horizon: warm start from the previous solution shifted by one step (its second
-  // action becomes the first, and the last is repeated); cold start if there is none.
+  // action becomes the first, and the last is repeated); cold start if there is none, or if
+  // the warm start does not solve (PlannerSettings::replan_max_iter).
   template <class Clock = NullClock>
   Status replan(const Vec2& s0, const Vec2& goal, PlanType& out, const Clock& clock = Clock{}) {
     return run(s0, goal, has_previous_, out, clock);
@@ -449,6 +459,24 @@ class FootstepPlanner {
   template <class Clock>
   Status run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const Clock& clock) {
     const std::uint64_t t0 = clock.now_us();
+    Status st = attempt(s0, goal, warm, out, clock, t0);
+    // A warm start that fails (an iteration cap of its own, or a verdict of infeasible) is
+    // no verdict on the task: the shifted plan can be a poor guess for it. Solve it cold, in
+    // what is left of the time budget.
+    if (warm && (st == Status::infeasible || st == Status::iteration_limit || st == Status::numerical_failure)) {
+      const int warm_iterations = out.iterations;
+      const std::uint64_t budget = settings_.sqp.time_budget_us;
+      if (budget == 0 || clock.now_us() - t0 < budget) {
+        st = attempt(s0, goal, false, out, clock, t0);
+        out.iterations += warm_iterations;
+      }
+    }
+    return st;
+  }
+  // One solve from the warm (shifted) or cold guess; t0: when the plan() or replan() began
+  // (the time budget counts from there).
+  template <class Clock>
+  Status attempt(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const Clock& clock, std::uint64_t t0) {
     out = PlanType{};
     out.states.col(0) = s0;
     if (!ready_) return out.status = Status::bad_settings;
@@ -506,7 +534,13 @@ class FootstepPlanner {
         if (best < threshold) return declare_infeasible(s0, goal, a0, out, clock, t0);
       }
     }
-    Status st = Solver::solve(nlp_, settings_.sqp, start, workspace_, result_, clock);
+    SqpSettings<Scalar> first = settings_.sqp;
+    if (warm) first.max_iter = std::min(first.max_iter, settings_.replan_max_iter);
+    if (first.time_budget_us > 0) {
+      const std::uint64_t spent = clock.now_us() - t0;
+      first.time_budget_us = spent < first.time_budget_us ? first.time_budget_us - spent : 1;
+    }
+    Status st = Solver::solve(nlp_, first, start, workspace_, result_, clock);
     // A cold solve declared infeasible by the SQP may have met a local least-violation point:
     // one restart from a second guess that starts with the largest-margin first action.
     if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible) {
