@@ -116,14 +116,16 @@ TEST_CASE("warm-started replanning of the same task converges at once", "[planne
   CHECK(warm.iterations <= 2);
 }
 
-TEST_CASE("a warm replan solves every task that a cold plan solves", "[planner]") {
+TEMPLATE_TEST_CASE("a warm replan solves every task that a cold plan solves", "[planner]", double, float) {
   // Receding horizon: from s_1 of a solved plan, with the same goal. The shifted plan can be
   // a poor start (before the cold fallback, 3 % of such replans on random tasks ended
   // infeasible or at the iteration cap while a cold plan solved them).
-  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
-  auto fresh = std::make_unique<FootstepPlanner<double, 4>>();
-  REQUIRE(planner->setup(PlannerSettings<double>{}) == Status::solved);
-  REQUIRE(fresh->setup(PlannerSettings<double>{}) == Status::solved);
+  using S = TestType;
+  using V = Eigen::Matrix<S, 2, 1>;
+  auto planner = std::make_unique<FootstepPlanner<S, 4>>();
+  auto fresh = std::make_unique<FootstepPlanner<S, 4>>();
+  REQUIRE(planner->setup(PlannerSettings<S>{}) == Status::solved);
+  REQUIRE(fresh->setup(PlannerSettings<S>{}) == Status::solved);
   std::uint64_t state = 20261213;  // splitmix64: the same tasks on every platform
   const auto uniform = [&state](double lo, double hi) {
     std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -134,19 +136,19 @@ TEST_CASE("a warm replan solves every task that a cold plan solves", "[planner]"
   };
   int replans = 0, fallbacks = 0;
   for (int k = 0; k < 150; ++k) {
-    const Eigen::Vector2d s0(uniform(0.8, 1.2), uniform(-1.0, 1.0));
-    const Eigen::Vector2d goal(uniform(0.8, 1.2), uniform(-1.0, 1.0));
-    Plan<double, 4> first, warm, cold;
+    const V s0(S(uniform(0.8, 1.2)), S(uniform(-1.0, 1.0)));
+    const V goal(S(uniform(0.8, 1.2)), S(uniform(-1.0, 1.0)));
+    Plan<S, 4> first, warm, cold;
     if (planner->plan(s0, goal, first) != Status::solved) continue;
-    const Eigen::Vector2d next = first.states.col(1);
+    const V next = first.states.col(1);
     const Status cold_st = fresh->plan(next, goal, cold);
     const Status warm_st = planner->replan(next, goal, warm);
     ++replans;
-    if (warm.iterations > PlannerSettings<double>{}.replan_max_iter) ++fallbacks;
+    if (warm.iterations > PlannerSettings<S>{}.replan_max_iter) ++fallbacks;
     INFO("task " << k << ": cold " << to_string(cold_st) << ", warm " << to_string(warm_st));
     if (cold_st == Status::solved) {
       CHECK(warm_st == Status::solved);
-      check_plan(warm, PlannerSettings<double>{}, next, goal, 1e-5);
+      check_plan(warm, PlannerSettings<S>{}, next, goal, S(sizeof(S) < sizeof(double) ? 2e-3 : 1e-5));
     }
   }
   CHECK(replans > 50);
