@@ -44,7 +44,10 @@ void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, cons
     CHECK(p.actions(0, n) <= Box::alpha_max + tol);
     CHECK(p.actions(1, n) >= Box::dL_min - tol);
     CHECK(p.actions(1, n) <= Box::dL_max + tol);
-    CHECK(Box::contains_state(p.states(0, n + 1) + tol, p.states(1, n + 1)));
+    CHECK(p.states(0, n + 1) >= Box::y_min - tol);
+    CHECK(p.states(0, n + 1) <= Box::y_max + tol);
+    CHECK(p.states(1, n + 1) >= Box::xd_min - tol);
+    CHECK(p.states(1, n + 1) <= Box::xd_max + tol);
   }
   CHECK(p.min_margin == Approx(p.margins.minCoeff()).margin(tol));
 }
