@@ -362,3 +362,52 @@ TEST_CASE("Mlp Hessian of a ReLU network is zero", "[mlp]") {
   REQUIRE(net.evaluate(x, y, J, w, H) == fmp::Status::solved);
   CHECK(H.cwiseAbs().maxCoeff() == 0.0);
 }
+
+namespace {
+// evaluate_trailing<D> against the full Hessian overload: the same y, the last D columns of J
+// and the trailing D x D block of H, zeros elsewhere.
+template <int D, typename Model, typename Net>
+void check_trailing(const Net& net) {
+  using S = typename Net::Input::Scalar;
+  constexpr int In = Model::inputs;
+  for (int i = 0; i < Model::self_test_count; ++i) {
+    typename Net::Input x;
+    for (int j = 0; j < In; ++j) x(j) = static_cast<S>(Model::self_test_inputs[i][j]);
+    typename Net::Output w;
+    for (int k = 0; k < Model::outputs; ++k) w(k) = static_cast<S>(0.5 + 0.7 * k - 0.3 * i);
+    typename Net::Output y, y_full;
+    typename Net::Jacobian J, J_full;
+    Eigen::Matrix<S, In, In> H, H_full;
+    J.setConstant(S(7));
+    H.setConstant(S(7));  // every entry must be written
+    REQUIRE(net.template evaluate_trailing<D>(x, y, J, w, H) == fmp::Status::solved);
+    REQUIRE(net.evaluate(x, y_full, J_full, w, H_full) == fmp::Status::solved);
+    const double scale = std::max(1.0, static_cast<double>(H_full.cwiseAbs().maxCoeff()) +
+                                           static_cast<double>(J_full.cwiseAbs().maxCoeff()));
+    INFO(Model::name << " D " << D << " vector " << i);
+    CHECK(static_cast<double>((y - y_full).cwiseAbs().maxCoeff()) <= 10 * tol<S>());
+    for (int c = 0; c < In; ++c) {
+      for (int k = 0; k < Model::outputs; ++k) {
+        if (c < In - D) CHECK(J(k, c) == S(0));
+        else CHECK(std::abs(static_cast<double>(J(k, c) - J_full(k, c))) / scale <= 10 * tol<S>());
+      }
+      for (int r = 0; r < In; ++r) {
+        if (c < In - D || r < In - D) CHECK(H(r, c) == S(0));
+        else CHECK(std::abs(static_cast<double>(H(r, c) - H_full(r, c))) / scale <= 10 * tol<S>());
+      }
+    }
+  }
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("Mlp derivatives restricted to the trailing inputs match the full ones", "[mlp]", float, double) {
+  using S = TestType;
+  using R = fmp::models::ReturnMapModel;
+  using F = fmp::models::FailureMarginModel;
+  check_trailing<2, R>(fmp::Mlp<S, R>());
+  check_trailing<2, F>(fmp::Mlp<S, F>());
+  check_trailing<1, R>(fmp::Mlp<S, R>());
+  check_trailing<4, F>(fmp::Mlp<S, F>());
+  using T = fmp::test_models::TinyTanh;
+  check_trailing<1, T>(fmp::Mlp<S, T>());
+}

@@ -248,33 +248,50 @@ struct FastCircle : Circle {
 }  // namespace
 
 TEST_CASE("values-only trials and the fused evaluation give the same iterates as the plain problem", "[sqp][hessian]") {
+  int calls_speculative = -1, calls_plain_trials = -1;  // values + fused calls, exact Hessian
   for (const auto hess : {fmp::SqpHessian::exact, fmp::SqpHessian::bfgs}) {
-    fmp::SqpSettings<double> s;
-    s.hessian = hess;
-    const Eigen::Vector2d x0(2.0, -1.0);
-    static fmp::SqpSolver<Circle>::Workspace ws_plain;
-    static fmp::SqpSolver<FastCircle>::Workspace ws_fast;
-    fmp::SqpSolver<Circle>::Result plain;
-    fmp::SqpSolver<FastCircle>::Result fast;
-    REQUIRE(fmp::SqpSolver<Circle>::solve(Circle{}, s, x0, ws_plain, plain) == fmp::Status::solved);
-    int full = 0, values = 0, fused = 0;
-    FastCircle prob;
-    prob.full_calls = &full;
-    prob.values_calls = &values;
-    prob.fused_calls = &fused;
-    REQUIRE(fmp::SqpSolver<FastCircle>::solve(prob, s, x0, ws_fast, fast) == fmp::Status::solved);
-    CHECK(fast.iterations == plain.iterations);
-    CHECK(fast.x.isApprox(plain.x, 1e-12));
-    CHECK(fast.lambda_E.isApprox(plain.lambda_E, 1e-10));
-    CHECK(values >= fast.iterations);  // every trial is values-only
-    if (hess == fmp::SqpHessian::exact) {
-      CHECK(fused >= fast.iterations);  // the start point and after each accepted trial
-      CHECK(full == 0);                 // never the plain evaluation
-    } else {
-      CHECK(fused == 0);
-      CHECK(full == 1 + fast.iterations);   // BFGS needs grad L at each accepted trial
+    for (const bool speculative : {false, true}) {
+      if (hess == fmp::SqpHessian::bfgs && speculative) continue;  // exact Hessian only
+      CAPTURE(static_cast<int>(hess), speculative);
+      fmp::SqpSettings<double> s;
+      s.hessian = hess;
+      s.speculative_step = speculative;
+      const Eigen::Vector2d x0(2.0, -1.0);
+      static fmp::SqpSolver<Circle>::Workspace ws_plain;
+      static fmp::SqpSolver<FastCircle>::Workspace ws_fast;
+      fmp::SqpSolver<Circle>::Result plain;
+      fmp::SqpSolver<FastCircle>::Result fast;
+      REQUIRE(fmp::SqpSolver<Circle>::solve(Circle{}, s, x0, ws_plain, plain) == fmp::Status::solved);
+      int full = 0, values = 0, fused = 0;
+      FastCircle prob;
+      prob.full_calls = &full;
+      prob.values_calls = &values;
+      prob.fused_calls = &fused;
+      REQUIRE(fmp::SqpSolver<FastCircle>::solve(prob, s, x0, ws_fast, fast) == fmp::Status::solved);
+      CHECK(fast.iterations == plain.iterations);
+      CHECK(fast.x.isApprox(plain.x, 1e-12));
+      CHECK(fast.lambda_E.isApprox(plain.lambda_E, 1e-10));
+      if (hess == fmp::SqpHessian::exact) {
+        CHECK(full == 0);  // never the plain evaluation
+        if (speculative) {
+          // The start point, then each full-step trial with its Hessian: an accepted one is
+          // the next iteration's evaluation.
+          CHECK(fused >= 1 + fast.iterations);
+          calls_speculative = values + fused;
+        } else {
+          CHECK(values >= fast.iterations);  // every trial is values-only
+          CHECK(fused >= fast.iterations);   // the start point and after each accepted trial
+          calls_plain_trials = values + fused;
+        }
+      } else {
+        CHECK(values >= fast.iterations);  // every trial is values-only
+        CHECK(fused == 0);
+        CHECK(full == 1 + fast.iterations);  // BFGS needs grad L at each accepted trial
+      }
     }
   }
+  // Speculation saves the values-only pass of every accepted full step.
+  CHECK(calls_speculative < calls_plain_trials);
 }
 
 TEST_CASE("SQP with the problem's exact Hessian converges to the optimum, faster than BFGS", "[sqp][hessian]") {

@@ -234,6 +234,19 @@ struct FootstepNlp {
     return pass<Pass::jacobians>(x, e, nullptr, nullptr, nullptr);
   }
 
+  // What the last evaluation (any mode) computed per step besides the constraints: the
+  // apex advance dx_n = P_dx(s_n, a_n), the margin M(s_n, a_n) (when margin_on), at the
+  // unscaled x. The planner's result reads them at its solution instead of running the
+  // nets again (4 + 4 forward passes, ~3 % of a Cortex-M7 plan). Written by the const
+  // evaluations: a cache owned by this object, not shared state.
+  struct StepOutputs {
+    Vec x = Vec::Zero();
+    Eigen::Matrix<S, 1, N> dx = Eigen::Matrix<S, 1, N>::Zero();
+    Eigen::Matrix<S, 1, N> margin = Eigen::Matrix<S, 1, N>::Zero();
+    bool complete = false;  // every step evaluated (a pass can stop at a failed net)
+  };
+  const StepOutputs& last_outputs() const { return last_; }
+
  private:
   enum class Pass { values, jacobians, hessian };
 
@@ -246,10 +259,14 @@ struct FootstepNlp {
 
   // One pass over the steps at the unscaled x: values always; unscaled Jacobians and
   // gradient unless mode is values; and for mode hessian, H in scaled variables.
+  mutable StepOutputs last_{};
+
   template <Pass mode>
   bool pass(const Vec& x, Eval& e, const MultE* lambda_E, const MultI* lambda_I, Hess* H) const {
     constexpr bool derivatives = mode != Pass::values;
     constexpr bool curvature = mode == Pass::hessian;
+    last_.complete = false;
+    last_.x = x;
     e.f = S(0);
     if (derivatives) {
       e.JE.setZero();
@@ -274,7 +291,10 @@ struct FootstepNlp {
       Status ps;
       if constexpr (curvature) wp << S(0), -(*lambda_E)(2 * n), -(*lambda_E)(2 * n + 1);
       const bool p_curvature = curvature && !wp.isZero(S(0));
-      if (p_curvature) {
+      // At n = 0, s_0 is data: only a_0 (the last two inputs) needs derivatives.
+      if (p_curvature && n == 0) {
+        ps = P.template evaluate_trailing<2>(in, p, Jp, wp, Hp);
+      } else if (p_curvature) {
         ps = P.evaluate(in, p, Jp, wp, Hp);
       } else if constexpr (derivatives) {
         ps = P.evaluate(in, p, Jp);
@@ -282,6 +302,7 @@ struct FootstepNlp {
         ps = P.evaluate(in, p);
       }
       if (ps != Status::solved) return false;
+      last_.dx(n) = p(0);
       // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1}.
       e.cE.template segment<2>(2 * n) = p.template tail<2>() - next;
       if (derivatives) {
@@ -297,7 +318,7 @@ struct FootstepNlp {
         Status ms;
         if constexpr (curvature) wm << -(*lambda_I)(n);
         if (curvature && wm(0) != S(0)) {
-          ms = M.evaluate(in, m, Jm, wm, Hm);
+          ms = n == 0 ? M.template evaluate_trailing<2>(in, m, Jm, wm, Hm) : M.evaluate(in, m, Jm, wm, Hm);
           W += Hm;
         } else if constexpr (derivatives) {
           ms = M.evaluate(in, m, Jm);
@@ -305,6 +326,7 @@ struct FootstepNlp {
           ms = M.evaluate(in, m);
         }
         if (ms != Status::solved) return false;
+        last_.margin(n) = m(0);
         e.cI(n) = m(0) - epsilon;
         if (derivatives) {
           if (n > 0) e.JI.template block<1, 2>(n, state_index(n)) = Jm.template block<1, 2>(0, 0);
@@ -327,6 +349,7 @@ struct FootstepNlp {
       }
     }
     if constexpr (curvature) add_objective_curvature(r, *H);
+    last_.complete = true;
     if (!e.cE.allFinite() || !e.cI.allFinite() || !std::isfinite(e.f)) return false;
     return !curvature || H->allFinite();
   }
@@ -648,14 +671,19 @@ class FootstepPlanner {
     typename Mlp<Scalar, PModel>::Input in;
     typename Mlp<Scalar, PModel>::Output p;
     typename Mlp<Scalar, MModel>::Output m;
+    // The nets' outputs at the solution usually come from the SQP's last evaluation.
+    const typename Nlp::StepOutputs& last = nlp_.last_outputs();
+    const bool cached = last.complete && last.x == r.x;
     for (int n = 0; n < N; ++n) {
       const Vec2 sn = nlp_.state(r.x, n);
       const Scalar alpha = r.x(Nlp::action_index(n)), dL = r.x(Nlp::action_index(n) + 1);
       out.states.col(n) = sn;
       out.actions.col(n) << alpha, dL;
       in << sn(0), sn(1), alpha, dL;
-      nlp_.P.evaluate(in, p);
-      nlp_.M.evaluate(in, m);
+      if (cached) p(0) = last.dx(n);
+      else nlp_.P.evaluate(in, p);
+      if (cached && nlp_.margin_on) m(0) = last.margin(n);
+      else nlp_.M.evaluate(in, m);
       out.margins(n) = m(0);
       if (m(0) < out.min_margin) out.min_margin = m(0);
       const Scalar drop = sn(0) - std::cos(alpha);

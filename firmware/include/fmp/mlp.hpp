@@ -63,8 +63,10 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <type_traits>
 
 #include "fmp/mlp/activation.hpp"
+#include "fmp/mlp/arm_kernels.hpp"
 #include "fmp/status.hpp"
 
 namespace fmp {
@@ -80,6 +82,24 @@ namespace mlp_detail {
 template <int Rows, int Cols, typename S>
 inline void affine(const S* __restrict W, const S* __restrict b, const S* __restrict x,
                    S* __restrict y) noexcept {
+#ifdef FMP_ARM_VFP_KERNELS
+  if constexpr (std::is_same<S, float>::value && Cols % 8 == 0 && Rows >= 2) {
+    constexpr int pairs = Rows / 2 * 2;
+    for (int i = 0; i < pairs; i += 2) {
+      float r0, r1;
+      arm::dot2<Cols>(W + i * Cols, W + (i + 1) * Cols, x, r0, r1);
+      y[i] = r0 + b[i];
+      y[i + 1] = r1 + b[i + 1];
+    }
+    for (int i = pairs; i < Rows; ++i) {
+      const S* w = W + i * Cols;
+      S s(0);
+      for (int k = 0; k < Cols; ++k) s += w[k] * x[k];
+      y[i] = s + b[i];
+    }
+    return;
+  }
+#endif
   constexpr int blocked = Rows / 4 * 4;
   for (int i = 0; i < blocked; i += 4) {
     const S* w = W + i * Cols;
@@ -110,6 +130,23 @@ inline void affine(const S* __restrict W, const S* __restrict b, const S* __rest
 // it is complete, so the caller can scale, store or consume it without a Y buffer.
 template <int Rows, int Cols, int N, typename S, typename Sink>
 inline void transposed(const S* __restrict W, const S* __restrict G, Sink&& out) noexcept {
+#ifdef FMP_ARM_VFP_KERNELS
+  if constexpr (std::is_same<S, float>::value && N == 1 && Rows % 2 == 0 && Cols % 8 == 0) {
+    for (int j = 0; j < Cols; j += 8) {
+      float col[8];
+      arm::col_dot8<Rows, Cols>(W + j, G, col);
+      for (int c = 0; c < 8; ++c) out(j + c, static_cast<const S*>(col + c));
+    }
+    return;
+  } else if constexpr (std::is_same<S, float>::value && N == 3 && Rows % 2 == 0 && Cols % 4 == 0) {
+    for (int j = 0; j < Cols; j += 4) {
+      float col[12];
+      arm::col_dot4x3<Rows, Cols>(W + j, G, col);
+      for (int c = 0; c < 4; ++c) out(j + c, static_cast<const S*>(col + 3 * c));
+    }
+    return;
+  }
+#endif
   constexpr int blocked = Cols / 4 * 4;
   for (int j = 0; j < blocked; j += 4) {
     S s0[N] = {}, s1[N] = {}, s2[N] = {}, s3[N] = {};
@@ -143,6 +180,23 @@ inline void transposed(const S* __restrict W, const S* __restrict G, Sink&& out)
 template <int Rows, int Cols, int N, bool WithValue = true, typename S>
 inline void affine_tangent(const S* __restrict W, const S* __restrict b, const S* __restrict x,
                            const S* __restrict B, S* __restrict z, S* __restrict T) noexcept {
+#ifdef FMP_ARM_VFP_KERNELS
+  if constexpr (std::is_same<S, float>::value && (N == 4 || N == 2) && WithValue && Cols % 4 == 0) {
+    float xb[Cols * (N + 1)];  // [x(k), B(k, 0..N-1)] per k: one vldmia per four k
+    for (int k = 0; k < Cols; ++k) {
+      xb[(N + 1) * k] = x[k];
+      for (int n = 0; n < N; ++n) xb[(N + 1) * k + 1 + n] = B[k * N + n];
+    }
+    for (int i = 0; i < Rows; ++i) {
+      float o[N + 1];
+      if constexpr (N == 4) arm::row_dot5<Cols>(W + i * Cols, xb, o);
+      else arm::row_dot3<Cols>(W + i * Cols, xb, o);
+      z[i] = o[0] + b[i];
+      for (int n = 0; n < N; ++n) T[i * N + n] = o[1 + n];
+    }
+    return;
+  }
+#endif
   constexpr int blocked = Rows / 2 * 2;
   for (int i = 0; i < blocked; i += 2) {
     const S* w0 = W + i * Cols;
@@ -264,6 +318,28 @@ class MlpNetwork {
                   Eigen::Matrix<Scalar, In, In>& H) const noexcept {
     if constexpr (loop_kernels) return evaluate_loops(x, y, J, w, H);
     else return evaluate_eigen(x, y, J, w, H);
+  }
+
+  // The same with the derivatives restricted to the last D inputs (the others held fixed):
+  // J's other columns and H's other rows and columns are zero. For a caller whose leading
+  // inputs are data (e.g. the planner's first step, where s_0 is given): the loop kernels
+  // then carry D tangents instead of In (Cortex-M7, 4->64->64->3, D = 2: ~35 % fewer
+  // instructions); the Eigen products compute all In and zero the rest.
+  template <int D>
+  Status evaluate_trailing(const Input& x, Output& y, Jacobian& J, const Output& w,
+                           Eigen::Matrix<Scalar, In, In>& H) const noexcept {
+    static_assert(D >= 1 && D <= In, "1 <= D <= In");
+    Status st;
+    if constexpr (loop_kernels) {
+      st = hessian_loops<D>(x, y, J, w, H);
+    } else {
+      st = evaluate_eigen(x, y, J, w, H);
+      for (int j = 0; j < In - D; ++j) {  // plain loops: Eigen's blocks of tiny fixed
+        for (int k = 0; k < Out; ++k) J(k, j) = Scalar(0);  // matrices trip GCC 12's -Warray-bounds
+        for (int i = 0; i < In; ++i) H(i, j) = H(j, i) = Scalar(0);
+      }
+    }
+    return st;
   }
 
   const Scalar* params() const noexcept { return params_; }
@@ -464,21 +540,33 @@ class MlpNetwork {
   // pass over W_l as T_l = W_l diag(f'(z_{l-1})) T_{l-1}.
   Status evaluate_loops(const Input& x, Output& y, Jacobian& J, const Output& w,
                         Eigen::Matrix<Scalar, In, In>& H) const noexcept {
-    // Row-major Width x In: row i is the gradient of z_l(i), In contiguous values.
+    return hessian_loops<In>(x, y, J, w, H);
+  }
+  // D tangent directions: the last D inputs (D = In: all of them).
+  template <int D>
+  Status hessian_loops(const Input& x, Output& y, Jacobian& J, const Output& w,
+                       Eigen::Matrix<Scalar, In, In>& H) const noexcept {
+    constexpr int j0 = In - D;  // first input with a direction
+    // Row-major Width x D: row i is the gradient of z_l(i), D contiguous values.
     using Tangent =
-        Eigen::Matrix<Scalar, Width, In, In == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
-    // T_0 = W_0 is read from the weights; T_l, l >= 1, is stored (T[l - 1]).
-    Tangent T[Depth > 1 ? Depth - 1 : 1];
+        Eigen::Matrix<Scalar, Width, D, D == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    // T_0 = W_0 is read from the weights when D = In; T_l, l >= 1, is stored (T[l]).
+    Tangent T[Depth];
     Tangent DT;          // diag(f'(z_{l-1})) T_{l-1}: the tangents of h_l
     Derivatives d1, d2;  // f'(z_l), f''(z_l)
     Hidden h, z;
+    if constexpr (D < In) {
+      const Scalar* w0 = weight(0);
+      for (int i = 0; i < Width; ++i)
+        for (int n = 0; n < D; ++n) T[0](i, n) = w0[i * In + j0 + n];
+    }
     const auto tangent = [&](int l) -> const Scalar* {
-      return l == 0 ? weight(0) : T[l - 1].data();
+      return l == 0 && D == In ? weight(0) : T[l].data();
     };
     const auto scale_rows = [&](int l) {  // DT = diag(d1.col(l)) T_l
       const Scalar* t = tangent(l);
       for (int i = 0; i < Width; ++i)
-        for (int n = 0; n < In; ++n) DT(i, n) = d1(i, l) * t[i * In + n];
+        for (int n = 0; n < D; ++n) DT(i, n) = d1(i, l) * t[i * D + n];
     };
     const Input xs = scale_input(x);
     mlp_detail::affine<Width, In>(weight(0), bias_ptr(0), xs.data(), z.data());
@@ -488,8 +576,8 @@ class MlpNetwork {
     for (int l = 1; l < Depth; ++l) {
       scale_rows(l - 1);
       // One pass over W_l gives z_l and T_l = W_l DT together.
-      mlp_detail::affine_tangent<Width, Width, In>(weight(l), bias_ptr(l), h.data(), DT.data(),
-                                                   z.data(), T[l - 1].data());
+      mlp_detail::affine_tangent<Width, Width, D>(weight(l), bias_ptr(l), h.data(), DT.data(),
+                                                  z.data(), T[l].data());
       mlp_detail::apply_activation<Act, true>(z.array(), h.array(), d1.col(l).array());
       mlp_detail::second_derivative<Act>(z.array(), h.array(), d1.col(l).array(),
                                          d2.col(l).array());
@@ -498,11 +586,11 @@ class MlpNetwork {
     mlp_detail::affine<Out, Width>(weight(Depth), bias_ptr(Depth), h.data(), ys.data());
     unscale_output(ys, y);
     scale_rows(Depth - 1);
-    Eigen::Matrix<Scalar, Out, In, In == 1 ? Eigen::ColMajor : Eigen::RowMajor> Js;
-    mlp_detail::affine_tangent<Out, Width, In, false, Scalar>(
+    Eigen::Matrix<Scalar, Out, D, D == 1 ? Eigen::ColMajor : Eigen::RowMajor> Js;
+    mlp_detail::affine_tangent<Out, Width, D, false, Scalar>(
         weight(Depth), nullptr, nullptr, DT.data(), nullptr, Js.data());  // Js = W_last DT
     for (int k = 0; k < Out; ++k)
-      for (int j = 0; j < In; ++j) J(k, j) = out_scale_[k] * Js(k, j) / in_scale_[j];
+      for (int j = 0; j < In; ++j) J(k, j) = j < j0 ? Scalar(0) : out_scale_[k] * Js(k, j - j0) / in_scale_[j];
     // Reverse sweep for a_l = d phi / d h_l, accumulating each layer's curvature.
     Output ws;
     for (int k = 0; k < Out; ++k) ws(k) = w(k) * out_scale_[k];
@@ -510,13 +598,13 @@ class MlpNetwork {
     Hidden& g = z;
     const auto store_a = [&](int j, const Scalar* r) { a(j) = r[0]; };
     mlp_detail::transposed<Out, Width, 1>(weight(Depth), ws.data(), store_a);
-    Scalar Hs[In][In] = {};  // upper triangle
+    Scalar Hs[D][D] = {};  // upper triangle
     for (int l = Depth - 1; l >= 0; --l) {
       // Hs += T_l' diag(a .* f''(z_l)) T_l, one rank-1 update per row of T_l.
       const Scalar* t = tangent(l);
-      for (int i = 0; i < Width; ++i, t += In) {
+      for (int i = 0; i < Width; ++i, t += D) {
         const Scalar gi = a(i) * d2(i, l);
-        for (int q = 0; q < In; ++q) {
+        for (int q = 0; q < D; ++q) {
           const Scalar u = gi * t[q];
           for (int p = 0; p <= q; ++p) Hs[p][q] += t[p] * u;
         }
@@ -526,8 +614,10 @@ class MlpNetwork {
         mlp_detail::transposed<Width, Width, 1>(weight(l), g.data(), store_a);
       }
     }
-    for (int i = 0; i < In; ++i)
-      for (int j = i; j < In; ++j) H(i, j) = H(j, i) = Hs[i][j] / (in_scale_[i] * in_scale_[j]);
+    H.setZero();
+    for (int i = 0; i < D; ++i)
+      for (int j = i; j < D; ++j)
+        H(j0 + i, j0 + j) = H(j0 + j, j0 + i) = Hs[i][j] / (in_scale_[j0 + i] * in_scale_[j0 + j]);
     return check(x, y);
   }
 

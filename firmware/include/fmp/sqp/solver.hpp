@@ -168,6 +168,9 @@ class SqpSolver {
   using Start = SqpStart<Scalar, NX, NE, NI>;
   using Eval = NlpEvaluation<Scalar, NX, NE, NI>;
   using Vec = Eigen::Matrix<Scalar, NX, 1>;
+  using MultE = Eigen::Matrix<Scalar, NE, 1>;
+  using MultI = Eigen::Matrix<Scalar, NI, 1>;
+  using Hess = Eigen::Matrix<Scalar, NX, NX>;
 
   template <class Clock = NullClock>
   static Status solve(const Problem& prob, const Settings& set, const Start& start, Workspace& w,
@@ -217,6 +220,7 @@ class SqpSolver {
     int elastic_run = 0;          // consecutive elastic iterations
     bool ev_full = true;          // w.ev holds grad f and the Jacobians at x (not only values)
     Scalar run_viol = Scalar(0);  // l1 violation when the current elastic run started
+    bool last_full_step = true;   // the last line search took its first trial (speculate again)
     for (int it = 0;; ++it) {
       res.iterations = it;
       res.elastic_iterations = elastic_its;
@@ -327,16 +331,37 @@ class SqpSolver {
       }
       Scalar alpha = Scalar(1);
       bool accepted = false;
+      // Speculative full step (exact Hessian, fused problem): the trial at alpha = 1 is
+      // evaluated with its derivatives and, for the multipliers just taken from the QP, the
+      // Hessian, straight into w.B (D above is the only use of the QP's B). When it is
+      // accepted, that is the next iteration's evaluation: the values-only pass is saved.
+      // Only after a line search that took its first trial: on 300 random N = 4 tasks (float),
+      // speculating always saved 1 % of the instructions, this 4 %.
+      // B_identity remembers what the step was computed with.
+      const bool B_identity = w.B.isIdentity();
+      bool trial_full = false;  // w.trial (and w.B) hold a full evaluation at w.xt
       const Scalar min_step = Scalar(10) * eps() * (Scalar(1) + w.x.template lpNorm<Eigen::Infinity>());
       for (int bt = 0; bt < set.max_backtracks; ++bt) {
         // A step that rounds back to x is no step: "accepting" it (phi == phi0 passes the
         // Armijo test) would repeat the same iteration until max_iter (seen in float).
         if (alpha * dn <= min_step) break;
         for (int i = 0; i < NX; ++i) w.xt(i) = std::min(std::max(w.x(i) + alpha * w.d(i), w.xl(i)), w.xu(i));
-        if (evaluate_trial(prob, w.xt, w.trial)) {
+        const bool speculate =
+            bt == 0 && last_full_step && exact && set.speculative_step && sqp_detail::has_fused<Problem>::value;
+        bool evaluated;
+        if (speculate) {
+          bool ready = false;
+          evaluated = full_evaluation(prob, w.xt, w.lE, w.lI, w.trial, w.B, true, ready) && ready;
+          trial_full = evaluated;
+        } else {
+          evaluated = evaluate_trial(prob, w.xt, w.trial);
+          trial_full = false;
+        }
+        if (evaluated) {
           const Scalar phi = wf * w.trial.f + wv * violation_l1(w.trial);
           if (phi <= phi0 + set.armijo * alpha * D) {
             accepted = true;
+            last_full_step = bt == 0;
             break;
           }
         }
@@ -347,7 +372,7 @@ class SqpSolver {
         // restart the Hessian approximation; twice in a row is a failure.
         if (violation_inf(w, w.ev) <= set.tol_feas && converged(w, set, res))
           return finish(w, res, Status::solved, it + 1, elastic_its);
-        if (w.B.isIdentity()) {
+        if (B_identity) {
           // Not even the violation can be decreased along the restoration step: a local
           // least-violation point (declared infeasible); otherwise a numerical failure.
           const bool stuck = elastic && violation_inf(w, w.ev) > set.tol_feas;
@@ -369,7 +394,8 @@ class SqpSolver {
       }
       w.x = w.xt;
       w.ev = w.trial;
-      ev_full = exact ? !values_only : true;
+      ev_full = exact ? !values_only || trial_full : true;
+      if (exact && trial_full) hessian_ready = true;
       if (!exact) bfgs_update(w, scale_first);
     }
   }
@@ -410,18 +436,25 @@ class SqpSolver {
   }
   // Derivatives at w.x into w.ev; with_hessian (and a problem that can): also w.B, in one pass.
   static bool full_evaluation(const Problem& prob, Workspace& w, bool with_hessian, bool& hessian_ready) {
+    return full_evaluation(prob, w.x, w.lE, w.lI, w.ev, w.B, with_hessian, hessian_ready);
+  }
+  static bool full_evaluation(const Problem& prob, const Vec& x, const MultE& lE, const MultI& lI, Eval& e,
+                              Hess& B, bool with_hessian, bool& hessian_ready) {
     hessian_ready = false;
     if constexpr (sqp_detail::has_fused<Problem>::value) {
       if (with_hessian) {
-        if (!prob.evaluate_with_hessian(w.x, w.lE, w.lI, w.ev, w.B) || !w.B.allFinite() || !finite(w.ev))
-          return false;
-        w.B = Scalar(0.5) * (w.B + w.B.transpose());
+        if (!prob.evaluate_with_hessian(x, lE, lI, e, B) || !B.allFinite() || !finite(e)) return false;
+        B = Scalar(0.5) * (B + B.transpose());
         hessian_ready = true;
         return true;
       }
+    } else {
+      static_cast<void>(lE);
+      static_cast<void>(lI);
+      static_cast<void>(B);
     }
     static_cast<void>(with_hessian);
-    return evaluate(prob, w.x, w.ev);
+    return evaluate(prob, x, e);
   }
   static bool evaluate(const Problem& prob, const Vec& x, Eval& e) { return prob.evaluate(x, e) && finite(e); }
   static bool finite(const Eval& e) {

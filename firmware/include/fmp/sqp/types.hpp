@@ -76,6 +76,12 @@ struct SqpSettings {
   int abandon_iter = 3;
   int abandon_elastic = 3;
   Scalar abandon_violation = std::numeric_limits<Scalar>::infinity();
+  // Exact Hessian, with a problem that has evaluate_with_hessian: the full-step trial of each
+  // line search is evaluated with its derivatives and Hessian in one pass. Accepted (most
+  // steps are), it is the next iteration's evaluation, and the values-only trial pass is
+  // saved; rejected, it costs a Hessian pass more than a values-only trial. Same iterates
+  // either way.
+  bool speculative_step = true;
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
 };
 
