@@ -240,10 +240,11 @@ struct FootstepNlp {
   // nets again (4 + 4 forward passes, ~3 % of a Cortex-M7 plan). Written by the const
   // evaluations: a cache owned by this object, not shared state.
   struct StepOutputs {
-    Vec x = Vec::Zero();
+    // NaN until a pass has evaluated every step (one can stop at a failed net): no plan
+    // compares equal then.
+    Vec x = Vec::Constant(std::numeric_limits<S>::quiet_NaN());
     Eigen::Matrix<S, 1, N> dx = Eigen::Matrix<S, 1, N>::Zero();
     Eigen::Matrix<S, 1, N> margin = Eigen::Matrix<S, 1, N>::Zero();
-    bool complete = false;  // every step evaluated (a pass can stop at a failed net)
   };
   const StepOutputs& last_outputs() const { return last_; }
 
@@ -265,8 +266,7 @@ struct FootstepNlp {
   bool pass(const Vec& x, Eval& e, const MultE* lambda_E, const MultI* lambda_I, Hess* H) const {
     constexpr bool derivatives = mode != Pass::values;
     constexpr bool curvature = mode == Pass::hessian;
-    last_.complete = false;
-    last_.x = x;
+    last_.x.setConstant(std::numeric_limits<S>::quiet_NaN());
     e.f = S(0);
     if (derivatives) {
       e.JE.setZero();
@@ -349,7 +349,7 @@ struct FootstepNlp {
       }
     }
     if constexpr (curvature) add_objective_curvature(r, *H);
-    last_.complete = true;
+    last_.x = x;
     if (!e.cE.allFinite() || !e.cI.allFinite() || !std::isfinite(e.f)) return false;
     return !curvature || H->allFinite();
   }
@@ -673,7 +673,7 @@ class FootstepPlanner {
     typename Mlp<Scalar, MModel>::Output m;
     // The nets' outputs at the solution usually come from the SQP's last evaluation.
     const typename Nlp::StepOutputs& last = nlp_.last_outputs();
-    const bool cached = last.complete && last.x == r.x;
+    const bool cached = last.x == r.x;
     for (int n = 0; n < N; ++n) {
       const Vec2 sn = nlp_.state(r.x, n);
       const Scalar alpha = r.x(Nlp::action_index(n)), dL = r.x(Nlp::action_index(n) + 1);
