@@ -48,8 +48,10 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
             --node "--horizon 4 --margin off --budget-us 20000"
             -- --steps 3000 --seed 1 --goal-every 20 --timeout-ms 1000)
   # Faults on the plant's frames (5 % dropped, 2 % corrupted, 2 % duplicated, 2 % delayed by
-  # 5 ms), junk from 3 cangen processes (>= 2000 frames/s measured on the bus = >= 50 % of a
-# 500 kbit/s classical CAN bus, ~4000 frames/s),
+  # 5 ms), junk from 3 cangen processes (>= 1500 frames/s measured on the bus = >= 37 % of a
+  # 500 kbit/s classical CAN bus, ~4000 frames/s; the guest's one CPU bounds it: 1850-2400
+  # frames/s over 6 runs on this 2-core machine, so 2000 failed about one run in two, and a
+  # fourth cangen process only lowered it),
   # sensor noise and pushes. The node answers a missing apex after 30 ms from the predicted
   # state; misses (the plant holds the previous action) <= 1 % of the steps. candump itself
   # drops frames under this junk load, the more the busier the host (46-75 % of the run logged
@@ -57,7 +59,7 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
   # need only decode and hold 5 % of the run; the fault-free runs check the log in full.
   add_test(NAME hil_faults
     COMMAND ${hil_scn} 240 ${hil_bin} ${hil_out} faults_3k
-            "--max-miss-pct 1 --min-junk-fps 2000 --min-rejected 1 --max-fall-pct 2 --min-logged-share 0.05 --models ${hil_models}"
+            "--max-miss-pct 1 --min-junk-fps 1500 --min-rejected 1 --max-fall-pct 2 --min-logged-share 0.05 --models ${hil_models}"
             --junk 0.25 --junk-procs 3 --node "--horizon 4 --margin on --budget-us 20000 --missing-timeout-ms 30"
             -- --steps 3000 --seed 2 --goal-every 20 --timeout-ms 200
                --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-ms 5

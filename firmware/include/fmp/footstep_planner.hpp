@@ -428,7 +428,7 @@ class FootstepPlanner {
     return run(s0, goal, false, out, clock);
   }
   // Receding horizon: warm start from the previous solution shifted by one step (its second
-  // action becomes the first, and the last is repeated); cold start if there is none, or if
+  // action becomes the first, and the last step is repeated); cold start if there is none, or if
   // the warm start does not solve (PlannerSettings::replan_max_iter).
   template <class Clock = NullClock>
   Status replan(const Vec2& s0, const Vec2& goal, PlanType& out, const Clock& clock = Clock{}) {
@@ -523,15 +523,21 @@ class FootstepPlanner {
       start = Solver::Start::from(result_);  // the goal is data: nothing to move
     } else if (warm) {
       start = Solver::Start::from(result_);
-      // Shift by one step: (a_n, s_{n+1}) <- (a_{n+1}, s_{n+2}); the last action is repeated
-      // and s_{N-1} starts at the goal (the previous s_N).
+      // Shift by one step: (a_n, s_{n+1}) <- (a_{n+1}, s_{n+2}). The new last step repeats the
+      // previous one, (s_{N-1}, a_{N-1}) = the previous (s_{N-1}, a_{N-1}), which reached the
+      // goal: its dynamics row holds, and the gap is one step (previous s_{N-1} to the goal)
+      // in row N-2. Starting s_{N-1} at the goal instead (with the last action repeated from
+      // there) left a gap of P(goal, a_{N-1}) - goal, usually larger: on the warm replans
+      // from s_1 of the solved plans of 1000 random N = 4 tasks this repeat solved 571 of
+      // 571 in 1993 iterations (float; the goal start: 568 in 2643) and 568 of 568 in 3795
+      // (double; 566 in 4589).
       const typename Nlp::Vec prev = Nlp::from_scaled(result_.x);
       typename Nlp::Vec x = prev;
       if constexpr (N > 1) {
         for (int n = 0; n + 1 < N; ++n) {
           x.template segment<2>(Nlp::action_index(n)) = prev.template segment<2>(Nlp::action_index(n + 1));
           x.template segment<2>(Nlp::state_index(n + 1)) =
-              n + 2 < N ? Vec2(prev.template segment<2>(Nlp::state_index(n + 2))) : nlp_.goal;
+              Vec2(prev.template segment<2>(Nlp::state_index(n + 2 < N ? n + 2 : N - 1)));
         }
       }
       for (int n = 0; n + 1 < N; ++n) {
