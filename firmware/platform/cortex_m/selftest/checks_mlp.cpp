@@ -100,6 +100,30 @@ void check_float_vs_double(Checker& c) {
     netd.evaluate(test_input<double>(k), yd, Jd);
     c.near((yf.cast<double>() - yd).lpNorm<Eigen::Infinity>(), 0.0, 1e-4, "float y vs double");
     c.near((Jf.cast<double>() - Jd).lpNorm<Eigen::Infinity>(), 0.0, 1e-4, "float J vs double");
+    // The Hessian pass, all four directions and the last two only: in float these run the
+    // vldmia/vfma kernels (fmp/mlp/arm_kernels.hpp), in double the C++ loops.
+    SelftestNet<float>::Network::Output wf;
+    wf << 0.7f, -1.3f, 0.4f;
+    const SelftestNet<double>::Network::Output wd = wf.cast<double>();
+    Eigen::Matrix<float, 4, 4> Hf, Hf2;
+    Eigen::Matrix<double, 4, 4> Hd;
+    SelftestNet<float>::Network::Output yf2;
+    SelftestNet<float>::Network::Jacobian Jf2;
+    c.status(netf.evaluate(test_input<float>(k), yf, Jf, wf, Hf), Status::solved, "float Hessian pass");
+    c.status(netd.evaluate(test_input<double>(k), yd, Jd, wd, Hd), Status::solved, "double Hessian pass");
+    c.status(netf.evaluate_trailing<2>(test_input<float>(k), yf2, Jf2, wf, Hf2), Status::solved,
+             "float Hessian pass, last two inputs");
+    const double hs = 1.0 + Hd.lpNorm<Eigen::Infinity>();
+    c.near((yf.cast<double>() - yd).lpNorm<Eigen::Infinity>(), 0.0, 1e-4, "Hessian pass: float y vs double");
+    c.near((Jf.cast<double>() - Jd).lpNorm<Eigen::Infinity>(), 0.0, 1e-4, "Hessian pass: float J vs double");
+    c.near((Hf.cast<double>() - Hd).lpNorm<Eigen::Infinity>() / hs, 0.0, 1e-4, "float H vs double");
+    c.near((Jf2.rightCols<2>().cast<double>() - Jd.rightCols<2>()).lpNorm<Eigen::Infinity>(), 0.0, 1e-4,
+           "last two inputs: float J vs double");
+    c.near((Hf2.bottomRightCorner<2, 2>().cast<double>() - Hd.bottomRightCorner<2, 2>()).lpNorm<Eigen::Infinity>() / hs,
+           0.0, 1e-4, "last two inputs: float H vs double");
+    c.near(static_cast<double>(Jf2.leftCols<2>().lpNorm<Eigen::Infinity>() + Hf2.topRows<2>().lpNorm<Eigen::Infinity>() +
+                               Hf2.leftCols<2>().lpNorm<Eigen::Infinity>()),
+           0.0, 0.0, "last two inputs: the other derivatives are zero");
   }
 }
 
