@@ -34,7 +34,10 @@ void check_n4_float(Checker& c) {
   line.flush();
   check_planner(c, planner, kFloatN4Unsolved);  // 0: see planner_checks.hpp
 }
-void measure_n4_float(Meter& m) { measure_planner(m, planner, kPlannerTaskCount, kInstructionTarget); }
+void measure_n4_float(Meter& m) {
+  measure_planner(m, planner, kPlannerTaskCount, kInstructionTarget);
+  measure_planner_random(m, planner, kMaxRandomTasks, kInstructionTarget);
+}
 
 constexpr Check kChecks[] = {
     {"planner.n4.float", check_n4_float},

@@ -121,5 +121,77 @@ void measure_planner(Meter& m, FootstepPlanner<T, N>& planner, int tasks = 1,
   }
 }
 
+// Instructions per solve over `tasks` random tasks (s_0 and goal uniform in the state box,
+// splitmix64 from a fixed seed, so every run draws the same tasks): for the cold plan() of
+// each task and, when it is solved, the warm replan() from its s_1. Prints the median, 90th
+// percentile and maximum of each, and how many are within `target`. Sorting needs the counts
+// in memory: at most kMaxRandomTasks tasks (static storage, no heap).
+inline constexpr int kMaxRandomTasks = 64;
+
+inline double splitmix_uniform(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+inline void sort_counts(std::uint64_t* v, int n) {  // insertion sort: n <= 64
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
+      const std::uint64_t t = v[j];
+      v[j] = v[j - 1];
+      v[j - 1] = t;
+    }
+}
+
+inline void print_counts(Meter& m, const char* what, std::uint64_t* v, int n, std::uint64_t target) {
+  cortex_m::Line line;
+  line << "  measure " << m.name() << '/' << what << ": " << static_cast<unsigned>(n) << " solves";
+  if (n > 0) {
+    sort_counts(v, n);
+    int within = 0;
+    for (int i = 0; i < n; ++i) within += v[i] <= target ? 1 : 0;
+    line << ", median " << v[n / 2] << ", p90 " << v[(9 * n) / 10 < n ? (9 * n) / 10 : n - 1] << ", max "
+         << v[n - 1] << (m.icount() ? " instructions" : " ticks") << "; within " << target << ": "
+         << static_cast<unsigned>(within) << " of " << static_cast<unsigned>(n);
+  }
+  line.flush();
+}
+
+template <typename T, int N>
+void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks, std::uint64_t target) {
+  using Planner = FootstepPlanner<T, N>;
+  using Box = HopperBox<double>;
+  static std::uint64_t cold_solved[kMaxRandomTasks], cold_unsolved[kMaxRandomTasks], warm[kMaxRandomTasks];
+  int ns = 0, nu = 0, nw = 0;
+  PlannerSettings<T> settings;
+  planner.setup(settings);
+  std::uint64_t rng = 0x5EED0007ull;
+  for (int k = 0; k < tasks && k < kMaxRandomTasks; ++k) {
+    double v[4];
+    for (double& x : v) x = splitmix_uniform(rng);
+    const typename Planner::Vec2 s0(static_cast<T>(Box::y_min + v[0] * (Box::y_max - Box::y_min)),
+                                    static_cast<T>(Box::xd_min + v[1] * (Box::xd_max - Box::xd_min)));
+    const typename Planner::Vec2 goal(static_cast<T>(Box::y_min + v[2] * (Box::y_max - Box::y_min)),
+                                      static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min)));
+    Plan<T, N> plan;
+    Status st = Status::numerical_failure;
+    const std::uint64_t cold = m.count([&] { st = planner.plan(s0, goal, plan); });
+    keep(plan);
+    if (st == Status::solved) {
+      cold_solved[ns++] = cold;
+      const typename Planner::Vec2 s1 = plan.states.col(1);
+      warm[nw++] = m.count([&] { st = planner.replan(s1, goal, plan); });
+      keep(plan);
+    } else {
+      cold_unsolved[nu++] = cold;
+    }
+  }
+  print_counts(m, "random tasks, plan (cold), solved", cold_solved, ns, target);
+  print_counts(m, "random tasks, plan (cold), not solved (infeasible verdicts)", cold_unsolved, nu, target);
+  print_counts(m, "random tasks, replan (warm) from s_1 of the solved", warm, nw, target);
+}
+
 }  // namespace fmp::selftest
 #endif

@@ -122,6 +122,21 @@ class Meter {
     return insns;
   }
 
+  // f() under the counter, nothing printed (for statistics over many runs): instructions
+  // under -icount, raw ticks otherwise; 0 (and a failure) if the counter overflowed.
+  template <typename F>
+  std::uint64_t count(F&& f) noexcept {
+    const auto span = cortex_m::CmsdkTimerCounter::measure(f);
+    if (span.overflow) {
+      ++failures_;
+      return 0;
+    }
+    const std::uint32_t ticks = span.ticks > config_.overhead ? span.ticks - config_.overhead : 0;
+    return config_.icount ? ticks_to_instructions(ticks, config_.icount_shift) : ticks;
+  }
+  bool icount() const noexcept { return config_.icount; }
+  const char* name() const noexcept { return name_; }
+
   // 25 MHz SysTick = 40 ns per tick; 2^shift ns per instruction.
   static std::uint64_t ticks_to_instructions(std::uint64_t ticks, int shift) noexcept {
     return (ticks * 40u) >> shift;
