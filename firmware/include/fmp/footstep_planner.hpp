@@ -258,10 +258,10 @@ struct FootstepNlp {
     e.JI = e.JI * r.asDiagonal();
   }
 
-  // One pass over the steps at the unscaled x: values always; unscaled Jacobians and
-  // gradient unless mode is values; and for mode hessian, H in scaled variables.
   mutable StepOutputs last_{};
 
+  // One pass over the steps at the unscaled x: values always; unscaled Jacobians and
+  // gradient unless mode is values; and for mode hessian, H in scaled variables.
   template <Pass mode>
   bool pass(const Vec& x, Eval& e, const MultE* lambda_E, const MultI* lambda_I, Hess* H) const {
     constexpr bool derivatives = mode != Pass::values;

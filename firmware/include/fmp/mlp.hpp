@@ -552,8 +552,11 @@ class MlpNetwork {
     // Row-major Width x D: row i is the gradient of z_l(i), D contiguous values.
     using Tangent =
         Eigen::Matrix<Scalar, Width, D, D == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
-    // T_0 = W_0 is read from the weights when D = In; T_l, l >= 1, is stored (T[l]).
-    Tangent T[Depth];
+    // T_0 = W_0 is read from the weights when D = In (T[l - 1] holds T_l), and is stored
+    // (its last D columns) when D < In (T[l] holds T_l).
+    constexpr int stored = D < In ? Depth : (Depth > 1 ? Depth - 1 : 1);
+    constexpr int shift = D < In ? 0 : 1;
+    Tangent T[stored];
     Tangent DT;          // diag(f'(z_{l-1})) T_{l-1}: the tangents of h_l
     Derivatives d1, d2;  // f'(z_l), f''(z_l)
     Hidden h, z;
@@ -563,7 +566,7 @@ class MlpNetwork {
         for (int n = 0; n < D; ++n) T[0](i, n) = w0[i * In + j0 + n];
     }
     const auto tangent = [&](int l) -> const Scalar* {
-      return l == 0 && D == In ? weight(0) : T[l].data();
+      return l == 0 && D == In ? weight(0) : T[l - shift].data();
     };
     const auto scale_rows = [&](int l) {  // DT = diag(d1.col(l)) T_l
       const Scalar* t = tangent(l);
@@ -579,7 +582,7 @@ class MlpNetwork {
       scale_rows(l - 1);
       // One pass over W_l gives z_l and T_l = W_l DT together.
       mlp_detail::affine_tangent<Width, Width, D>(weight(l), bias_ptr(l), h.data(), DT.data(),
-                                                  z.data(), T[l].data());
+                                                  z.data(), T[l - shift].data());
       mlp_detail::apply_activation<Act, true>(z.array(), h.array(), d1.col(l).array());
       mlp_detail::second_derivative<Act>(z.array(), h.array(), d1.col(l).array(),
                                          d2.col(l).array());
