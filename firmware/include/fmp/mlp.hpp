@@ -57,7 +57,7 @@
 // (benchmarks/mlp.cmake). The Jacobian is reverse mode, one sweep per output, so its cost
 // grows with the number of outputs (the 1-output margin net is cheaper).
 // On a target where Eigen has no SIMD (Cortex-M) the evaluations use scalar loop kernels
-// instead (MlpNetwork::loop_kernels); Cortex-M7, float, QEMU -icount: forward ~12.5k
+// instead (MlpNetwork::loop_kernels); Cortex-M7, float, QEMU -icount: forward ~13k
 // instructions, + Jacobian ~32k, + Jacobian + Hessian ~50k, with the multiply-adds in the
 // vldmia/vfma kernels of fmp/mlp/arm_kernels.hpp (the C++ loops alone: 19k, 46k, 72k;
 // Eigen's products: 29k, 70k, 149k).

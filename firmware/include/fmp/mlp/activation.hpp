@@ -7,7 +7,7 @@
 // asked, its derivative d = f'(z) elementwise.
 //
 //   relu     f = max(z, 0)                      f' = 1 if z > 0, else 0 (f'(0) := 0)
-//   tanh     f = 1 - 2 / (exp(2z) + 1)          f' = 1 - f^2   (float: Eigen's tanh)
+//   tanh     f = 1 - 2 / (exp(2z) + 1)          f' = 1 - f^2
 //   softplus f = max(z, 0) + log1p(exp(-|z|))   f' = sigmoid(z)
 //   silu     f = z * sigmoid(z)                 f' = s + z s (1 - s),  s = sigmoid(z)
 //
@@ -16,7 +16,6 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
-#include <type_traits>
 
 namespace fmp {
 
@@ -50,11 +49,7 @@ inline void apply_activation(const Eigen::ArrayBase<Z>& z, const Eigen::ArrayBas
     a.derived() = z.max(S(0));
     if constexpr (WithDerivative) d.derived() = (z > S(0)).template cast<S>();
   } else if constexpr (Act == Activation::tanh) {
-    // float: Eigen's rational tanh (a couple of ulps; ~20 instructions on a Cortex-M7, where
-    // the exp form costs an expf call per unit, ~10 % of a plan). double (the trainer, the
-    // host planner): the exp form.
-    if constexpr (std::is_same<S, float>::value) a.derived() = z.tanh();
-    else a.derived() = one - two / ((two * z).exp() + one);
+    a.derived() = one - two / ((two * z).exp() + one);
     if constexpr (WithDerivative) d.derived() = one - a.derived().square();
   } else if constexpr (Act == Activation::softplus) {
     a.derived() = z.max(S(0)) + (-z.abs()).exp().log1p();

@@ -3,8 +3,8 @@
 // Scalar is float and the sizes fit. Why assembly: GCC loads every float operand with its own
 // vldr, so the C++ loops spend ~2.5 instructions per multiply-add there; one vldmia loads up
 // to 20 consecutive weights or inputs, and the kernels below need ~1.2-1.4 instructions per
-// multiply-add (QEMU -icount on mps2-an500, 4->64->64->3: forward pass 18.7k -> 12.5k instructions,
-// with Jacobian and Hessian 71.6k -> 49.6k). -DFMP_NO_ARM_KERNELS keeps the C++ loops.
+// multiply-add (QEMU -icount on mps2-an500, 4->64->64->3: forward pass 19.2k -> 13.0k instructions,
+// with Jacobian and Hessian 72.1k -> 50.1k). -DFMP_NO_ARM_KERNELS keeps the C++ loops.
 // Each kernel keeps two or more independent accumulators per output so that consecutive
 // vfma do not wait on each other. Summation order differs from the C++ loops (a
 // reassociation; the results agree to float rounding, checked by the self-test image).
