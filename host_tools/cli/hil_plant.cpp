@@ -3,9 +3,11 @@
 //             [--leg-length-m L] [--seed S] [--goal-every K] [--goal-box ymin,ymax,xdmin,xdmax]
 //             [--noise-y SD] [--noise-xd SD] [--push STEP:DXD[,STEP:DXD...]]
 //             [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]
+//             [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]
+//             [--junk-protocol-pct P]
 //             [--horizon N] [--csv FILE] [--json FILE] [--no-stop] [--verbose]
 // Prints the summary; exit 0 after a completed run (the test scripts judge the numbers),
-// 2 on a bus or usage error. See host_tools/hil/plant.hpp for the clocks and definitions.
+// 2 on a bus or usage error, 3 when a lockstep node stopped acknowledging the bus clock. See host_tools/hil/plant.hpp for the clocks and definitions.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -18,7 +20,8 @@ int main(int argc, char** argv) {
     fmp::host::Args args(argc, argv, 1,
                          {"iface", "steps", "clock", "timeout-ms", "leg-length-m", "seed", "goal-every", "goal-box",
                           "noise-y", "noise-xd", "push", "drop-pct", "corrupt-pct", "duplicate-pct", "delay-pct",
-                          "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last"},
+                          "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last", "delay-frames", "period-ms",
+                          "deadline-ms", "junk-per-step", "junk-protocol-pct"},
                          {"no-stop", "verbose", "help"});
     if (args.has("help")) {
       std::cout << "see the header of host_tools/cli/hil_plant.cpp\n";
@@ -60,6 +63,20 @@ int main(int argc, char** argv) {
     c.faults.duplicate_pct = args.number("duplicate-pct", 0);
     c.faults.delay_pct = args.number("delay-pct", 0);
     c.faults.delay_ms = args.number("delay-ms", c.faults.delay_ms);
+    c.faults.delay_frames = static_cast<int>(args.integer("delay-frames", c.faults.delay_frames, 0, 1000));
+    c.lockstep_period_ms = args.integer("period-ms", c.lockstep_period_ms, 1, 100000);
+    c.lockstep_deadline_ms = args.integer("deadline-ms", c.lockstep_deadline_ms, 1, 100000);
+    if (c.lockstep_deadline_ms >= c.lockstep_period_ms)
+      throw std::runtime_error("--deadline-ms must be shorter than --period-ms");
+    c.junk_per_step = args.integer("junk-per-step", 0, 0, 100000);
+    c.junk_protocol_pct = args.number("junk-protocol-pct", 0);
+    if (!c.lockstep && (args.has("junk-per-step") || args.has("period-ms") || args.has("deadline-ms") ||
+                        args.has("delay-frames")))
+      throw std::runtime_error("--junk-per-step, --period-ms, --deadline-ms and --delay-frames are lockstep options");
+    for (double pct : {c.faults.drop_pct, c.faults.corrupt_pct, c.faults.duplicate_pct, c.faults.delay_pct, c.junk_protocol_pct})
+      if (!(pct >= 0 && pct <= 100)) throw std::runtime_error("fault and junk percentages must be within [0, 100]");
+    if (c.faults.drop_pct + c.faults.corrupt_pct + c.faults.duplicate_pct + c.faults.delay_pct > 100)
+      throw std::runtime_error("the fault percentages add up to more than 100");
     c.horizon = static_cast<int>(args.integer("horizon", 0, 0, 15));
     c.track_last = static_cast<int>(args.integer("track-last", 3, 1, 1000));
     c.csv_path = args.str("csv");
@@ -68,10 +85,10 @@ int main(int argc, char** argv) {
     c.verbose = args.has("verbose");
     fmp::hil::PlantSummary s;
     const int rc = fmp::hil::run_plant(c, s);
-    if (rc != 0) return rc;
+    if (rc == 2) return rc;
     fmp::hil::print_summary(s, stdout);
     std::printf("plant-json: %s\n", fmp::hil::summary_json(c, s).c_str());
-    return 0;
+    return rc;
   } catch (const std::exception& e) {
     std::cerr << "hil_plant: " << e.what() << '\n';
     return 2;

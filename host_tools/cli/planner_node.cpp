@@ -3,8 +3,15 @@
 //                [--budget-us B] [--deadline-us D] [--missing-timeout-ms M]
 //                [--heartbeat-ms H] [--max-iter K] [--precision double|float]
 //                [--duration-s S] [--no-exit-on-stop] [--no-filter] [--summary FILE]
+//                [--clock wall|plant]
 // Poll loop with bounded waits (<= 5 ms), every frame handed to the node with its reception
-// time (CLOCK_MONOTONIC at read), the outbox drained after each call. Stops on SIGTERM/SIGINT,
+// time, the outbox drained after each call.
+// Clocks: `wall` (default) is CLOCK_MONOTONIC. `plant` is the lockstep bus time: the node's
+// clock is the Uptime of the last PlantHeartbeat that decoded, so nothing the node decides
+// depends on how fast this machine runs (a solve takes no bus time: only --max-iter bounds
+// it). The heartbeat period is then 1 us of bus time: the node sends a PlannerHeartbeat
+// whenever the plant advances the clock, after any answer due by then, and the plant takes
+// it as the acknowledgement that every frame before that clock frame has been handled. Stops on SIGTERM/SIGINT,
 // after --duration-s (0: no limit), or when the plant sends ApexState Mode = stopped; prints
 // the node's counters. Exit 0 on a clean stop, 1 on send failures, 2 on bus/usage errors.
 #include <csignal>
@@ -27,12 +34,23 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-struct MonoClock {
-  std::uint64_t now_us() const noexcept { return SocketCan::monotonic_us(); }
+// Wall time, or the plant's lockstep bus time (see the header).
+struct NodeClock {
+  bool plant = false;
+  std::uint64_t plant_us = 0;
+  std::uint64_t now_us() const noexcept { return plant ? plant_us : SocketCan::monotonic_us(); }
+  // A PlantHeartbeat that decodes moves the bus time forward (never back).
+  void observe(const can::Frame& f) noexcept {
+    can::PlantHeartbeat hb{};
+    if (!plant || f.id != can::PlantHeartbeat::kId || can::decode(f, hb) != can::DecodeStatus::ok) return;
+    const std::uint64_t t = static_cast<std::uint64_t>(hb.uptime_ms) * 1000u;
+    if (t > plant_us) plant_us = t;
+  }
 };
 
 struct Options {
   std::string iface = "vcan0", summary;
+  bool plant_clock = false;
   double duration_s = 0;
   bool exit_on_stop = true;
   bool filter = true;
@@ -97,8 +115,9 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   sa.sa_handler = on_signal;
   sigaction(SIGTERM, &sa, nullptr);
   sigaction(SIGINT, &sa, nullptr);
-  const MonoClock clock;
-  const std::uint64_t t0 = clock.now_us();
+  NodeClock clock;
+  clock.plant = o.plant_clock;
+  const std::uint64_t t0 = SocketCan::monotonic_us();
   std::uint64_t sends = 0, send_fail = 0, bus_errors = 0;
   auto drain = [&] {
     can::Frame out;
@@ -109,13 +128,14 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   };
   int rc = 0;
   while (!g_stop) {
-    if (o.duration_s > 0 && static_cast<double>(clock.now_us() - t0) > o.duration_s * 1e6) break;
+    if (o.duration_s > 0 && static_cast<double>(SocketCan::monotonic_us() - t0) > o.duration_s * 1e6) break;
     if (o.exit_on_stop && node.counters().stopped > 0) break;
     can::Frame f;
     RxMeta meta;
     const CanIoStatus st = bus.receive(f, meta, 2);
     if (st == CanIoStatus::ok) {
-      node.on_frame(f, meta.mono_time_us, clock);
+      clock.observe(f);
+      node.on_frame(f, o.plant_clock ? clock.now_us() : meta.mono_time_us, clock);
       drain();
     } else if (st == CanIoStatus::bus_error) {
       ++bus_errors;
@@ -128,15 +148,35 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
     node.tick(clock);
     drain();
   }
-  const double secs = static_cast<double>(clock.now_us() - t0) * 1e-6;
+  const double secs = static_cast<double>(SocketCan::monotonic_us() - t0) * 1e-6;
   print_counters(node.counters(), stdout, sends, send_fail, bus_errors, bus.rx_dropped(), secs);
   if (!o.summary.empty()) {
     if (std::FILE* f = std::fopen(o.summary.c_str(), "w")) {
       const NodeCounters& c = node.counters();
-      std::fprintf(f, "{\"answered\": %u, \"plans\": %u, \"fallbacks\": %u, \"previous_plan\": %u, \"max_margin\": %u, "
-                      "\"hold\": %u, \"rx_errors\": %u, \"foreign\": %u, \"send_failures\": %llu, \"max_solve_us\": %llu}\n",
-                   c.answered, c.plans, c.fallbacks(), c.fallback_source[1], c.fallback_source[2], c.fallback_source[3],
-                   c.rx_errors(), c.foreign, (unsigned long long)send_fail, (unsigned long long)c.solve_us_max);
+      auto rx = [&](const char* name, const RxCounters& r) {
+        std::fprintf(f, "\"%s\": {\"accepted\": %u, \"rejected\": %u, \"wrong_length\": %u, \"crc\": %u, "
+                        "\"out_of_range\": %u, \"ok\": %u, \"ok_some_lost\": %u, \"initial\": %u, \"repeated\": %u, "
+                        "\"wrong_sequence\": %u, \"stale\": %u}, ",
+                     name, r.accepted, r.rejected(), r.decode[2], r.decode[3], r.decode[4], r.e2e[0], r.e2e[1],
+                     r.e2e[2], r.e2e[3], r.e2e[4], r.e2e[5]);
+      };
+      std::fputc('{', f);
+      rx("apex", c.apex);
+      rx("goal", c.goal);
+      rx("plant_heartbeat", c.plant_heartbeat);
+      std::fprintf(f, "\"fallback_reasons\": {");
+      for (int i = 1; i < kFallbackReasonCount; ++i)
+        std::fprintf(f, "%s\"%s\": %u", i > 1 ? ", " : "", to_string(static_cast<FallbackReason>(i)), c.fallback_reason[i]);
+      std::fprintf(f, "}, \"answered\": %u, \"plans\": %u, \"cold_starts\": %u, \"warm_starts\": %u, "
+                      "\"fallbacks\": %u, \"previous_plan\": %u, \"max_margin\": %u, \"hold\": %u, \"rx_errors\": %u, "
+                      "\"foreign\": %u, \"unexpected\": %u, \"stopped\": %u, \"heartbeats\": %u, "
+                      "\"outbox_overflow\": %u, \"sent\": %llu, \"send_failures\": %llu, \"bus_errors\": %llu, "
+                      "\"kernel_drops\": %u, \"clock\": \"%s\", \"max_solve_us\": %llu}\n",
+                   c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
+                   c.fallback_source[2], c.fallback_source[3], c.rx_errors(), c.foreign, c.unexpected, c.stopped,
+                   c.heartbeats, c.outbox_overflow, (unsigned long long)sends, (unsigned long long)send_fail,
+                   (unsigned long long)bus_errors, bus.rx_dropped(), o.plant_clock ? "plant" : "wall",
+                   (unsigned long long)c.solve_us_max);
       std::fclose(f);
     }
   }
@@ -156,6 +196,10 @@ int run_scalar(const host::Args& args, const Options& o) {
   cfg.action_deadline_us = static_cast<std::uint64_t>(args.integer("deadline-us", 0, 0, 100000000L));
   cfg.missing_state_timeout_us = static_cast<std::uint64_t>(args.integer("missing-timeout-ms", 0, 0, 100000)) * 1000u;
   cfg.heartbeat_period_us = static_cast<std::uint64_t>(args.integer("heartbeat-ms", 100, 0, 100000)) * 1000u;
+  if (o.plant_clock) {
+    if (args.has("heartbeat-ms")) throw std::runtime_error("--heartbeat-ms does not apply to --clock plant");
+    cfg.heartbeat_period_us = 1;  // one heartbeat per advance of the bus time: the acknowledgement
+  }
   if (validate(cfg) != Status::solved) throw std::runtime_error("invalid settings (is --epsilon within [-1, 1]?)");
   const int h = static_cast<int>(args.integer("horizon", 4, 3, 4));
   return h == 3 ? run<Scalar, 3>(cfg, o) : run<Scalar, 4>(cfg, o);
@@ -167,7 +211,7 @@ int main(int argc, char** argv) {
   try {
     host::Args args(argc, argv, 1,
                     {"iface", "horizon", "margin", "epsilon", "budget-us", "deadline-us", "missing-timeout-ms",
-                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary"},
+                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary", "clock"},
                     {"no-exit-on-stop", "no-filter", "help"});
     if (args.has("help")) {
       std::cout << "see the header of host_tools/cli/planner_node.cpp\n";
@@ -179,6 +223,9 @@ int main(int argc, char** argv) {
     o.exit_on_stop = !args.has("no-exit-on-stop");
     o.filter = !args.has("no-filter");
     o.summary = args.str("summary");
+    const std::string clock = args.str("clock", "wall");
+    if (clock != "wall" && clock != "plant") throw std::runtime_error("--clock must be wall or plant");
+    o.plant_clock = clock == "plant";
     const std::string prec = args.str("precision", "double");
     if (prec == "double") return run_scalar<double>(args, o);
     if (prec == "float") return run_scalar<float>(args, o);

@@ -52,7 +52,12 @@ bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print
     double ts = 0;
     Frame f;
     if (!parse_candump_line(line, ts, f)) {
-      ++s.unparsed;
+      unsigned long long total = 0;
+      const char* drop = std::strstr(line, "(total drops ");
+      if (std::strncmp(line, "DROPCOUNT:", 10) == 0 && drop && std::sscanf(drop, "(total drops %llu)", &total) == 1)
+        s.candump_dropped = total;
+      else
+        ++s.unparsed;
       continue;
     }
     if (s.lines++ == 0) s.t_first = ts;
@@ -126,6 +131,7 @@ void print_candump_summary(const CandumpSummary& s, std::FILE* out) {
                "~4000 frames/s), foreign %llu, unparsed %llu\n",
                (unsigned long long)s.lines, s.seconds(), s.frames_per_s(), s.load_percent_500k(),
                (unsigned long long)s.foreign, (unsigned long long)s.unparsed);
+  if (s.candump_dropped) std::fprintf(out, "candump: candump itself dropped %llu frames\n", (unsigned long long)s.candump_dropped);
   for (std::size_t i = 0; i < kMessageCount; ++i)
     std::fprintf(out, "candump: %-16s ok %llu rejected %llu (wrong_length %llu crc %llu range %llu)\n", kMessages[i].name,
                  (unsigned long long)s.ok[i], (unsigned long long)s.rejected_total(i),
@@ -137,13 +143,16 @@ std::string candump_summary_json(const CandumpSummary& s) {
   char buf[256];
   std::string j = "{";
   std::snprintf(buf, sizeof buf, "\"frames\": %llu, \"seconds\": %.3f, \"frames_per_s\": %.1f, \"load_percent_500k\": %.1f, "
-                "\"foreign\": %llu, \"unparsed\": %llu, \"messages\": {",
+                "\"foreign\": %llu, \"unparsed\": %llu, \"candump_dropped\": %llu, \"messages\": {",
                 (unsigned long long)s.lines, s.seconds(), s.frames_per_s(), s.load_percent_500k(),
-                (unsigned long long)s.foreign, (unsigned long long)s.unparsed);
+                (unsigned long long)s.foreign, (unsigned long long)s.unparsed, (unsigned long long)s.candump_dropped);
   j += buf;
   for (std::size_t i = 0; i < kMessageCount; ++i) {
-    std::snprintf(buf, sizeof buf, "%s\"%s\": {\"ok\": %llu, \"rejected\": %llu}", i ? ", " : "", kMessages[i].name,
-                  (unsigned long long)s.ok[i], (unsigned long long)s.rejected_total(i));
+    std::snprintf(buf, sizeof buf,
+                  "%s\"%s\": {\"ok\": %llu, \"rejected\": %llu, \"wrong_length\": %llu, \"crc\": %llu, \"out_of_range\": %llu}",
+                  i ? ", " : "", kMessages[i].name, (unsigned long long)s.ok[i], (unsigned long long)s.rejected_total(i),
+                  (unsigned long long)s.rejected[i][2], (unsigned long long)s.rejected[i][3],
+                  (unsigned long long)s.rejected[i][4]);
     j += buf;
   }
   return j + "}}";

@@ -1,6 +1,9 @@
 // Decoding a `candump -L` log with the protocol's firmware decoder (the layout tests/can
 // checks against firmware/can/fmp_hopper.dbc signal by signal).
 //   line format: "(1700000000.123456) vcan0 100#0011223344556677"
+// With `candump -d`, candump reports the frames its socket dropped in lines
+//   "DROPCOUNT: dropped 3 CAN frames on 'vcan0' socket (total drops 7)"
+// which are counted (candump_dropped = the last total), not treated as unparsable.
 #pragma once
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +15,7 @@ namespace fmp::hil {
 
 struct CandumpSummary {
   std::uint64_t lines = 0, unparsed = 0, foreign = 0;
+  std::uint64_t candump_dropped = 0;  // frames candump itself lost (`candump -d` DROPCOUNT lines)
   double t_first = 0, t_last = 0;
   std::uint64_t ok[can::kMessageCount] = {};
   std::uint64_t rejected[can::kMessageCount][5] = {};  // by DecodeStatus

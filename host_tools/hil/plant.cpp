@@ -34,54 +34,116 @@ struct Row {
   long goal_id = 0;
 };
 
-// Injects faults into the plant's own frames; delayed frames wait in a queue.
+// Injects faults into the plant's own frames; delayed frames wait in a queue, released by time
+// (real time) or after so many later frames (lockstep). Every draw comes from the seeded
+// generator in the order the plant sends, so in lockstep the faults are a function of the seed.
 class FaultyBus {
  public:
-  FaultyBus(SocketCan& bus, const FaultConfig& fc, unsigned seed, PlantSummary& s)
-      : bus_(bus), fc_(fc), rng_(seed * 7919u + 17u), s_(s) {}
-  void send(const Frame& f) {
+  FaultyBus(SocketCan& bus, const FaultConfig& fc, bool by_frames, unsigned seed, PlantSummary& s)
+      : bus_(bus), fc_(fc), by_frames_(by_frames), rng_(seed * 7919u + 17u), s_(s) {}
+  // A frame of message `kind` (kFaultApex, ...), subject to the configured faults.
+  void send(const Frame& f, int kind) {
+    FaultCounts& c = s_.faults[kind];
+    ++c.sent;
     const double r = u_(rng_) * 100.0;
     double acc = fc_.drop_pct;
-    if (r < acc) { ++s_.faults_drop; return; }
+    if (r < acc) { ++c.dropped; ++s_.faults_drop; return; }
     acc += fc_.corrupt_pct;
     if (r < acc) {
       Frame bad = f;
-      const unsigned bit = static_cast<unsigned>(rng_() % 64u);
+      const unsigned bit = static_cast<unsigned>(rng_() % (8u * f.dlc));
       bad.data[bit / 8] = static_cast<std::uint8_t>(bad.data[bit / 8] ^ (1u << (bit % 8)));
+      ++c.corrupted;
       ++s_.faults_corrupt;
       raw(bad);
       return;
     }
     acc += fc_.duplicate_pct;
-    if (r < acc) { ++s_.faults_duplicate; raw(f); raw(f); return; }
+    if (r < acc) { ++c.duplicated; ++s_.faults_duplicate; raw(f); raw(f); return; }
     acc += fc_.delay_pct;
     if (r < acc) {
+      ++c.delayed;
       ++s_.faults_delay;
-      delayed_.push_back({SocketCan::monotonic_us() + static_cast<std::uint64_t>(fc_.delay_ms * 1000.0), f});
+      const std::uint64_t release =
+          by_frames_ ? static_cast<std::uint64_t>(std::max(0, fc_.delay_frames))
+                     : SocketCan::monotonic_us() + static_cast<std::uint64_t>(fc_.delay_ms * 1000.0);
+      delayed_.push_back({release, f});
       return;
     }
     raw(f);
   }
+  // A frame outside the fault model (junk, lockstep clock frames).
+  void send_unfaulted(const Frame& f) { raw(f); }
+  // Real time: releases the delayed frames that are due.
   void flush(std::uint64_t now) {
-    while (!delayed_.empty() && delayed_.front().first <= now) {
-      raw(delayed_.front().second);
+    while (!by_frames_ && !delayed_.empty() && delayed_.front().first <= now) {
+      const Frame f = delayed_.front().second;
       delayed_.pop_front();
+      raw(f);
     }
   }
-  std::uint64_t next_release() const { return delayed_.empty() ? ~0ull : delayed_.front().first; }
+  // Lockstep: the end of a step's burst releases whatever is still held back.
+  void release_all() {
+    while (!delayed_.empty()) {
+      const Frame f = delayed_.front().second;
+      delayed_.pop_front();
+      put(f);
+    }
+  }
+  std::uint64_t next_release() const { return by_frames_ || delayed_.empty() ? ~0ull : delayed_.front().first; }
+  std::mt19937& rng() { return rng_; }
 
  private:
   void raw(const Frame& f) {
+    put(f);
+    if (!by_frames_) return;
+    // Each frame sent counts down the frames held back; those at zero follow it, in order.
+    for (auto& d : delayed_)
+      if (d.first > 0) --d.first;
+    while (!delayed_.empty() && delayed_.front().first == 0) {
+      const Frame g = delayed_.front().second;
+      delayed_.pop_front();
+      put(g);
+    }
+  }
+  void put(const Frame& f) {
     ++s_.frames_sent;
     if (bus_.send(f, 20) != CanIoStatus::ok) ++s_.send_failures;
   }
   SocketCan& bus_;
   FaultConfig fc_;
+  bool by_frames_;
   std::mt19937 rng_;
   std::uniform_real_distribution<double> u_{0.0, 1.0};
   PlantSummary& s_;
   std::deque<std::pair<std::uint64_t, Frame>> delayed_;
 };
+
+// Lockstep junk: random standard frames off the protocol's identifiers, or (a given share) on
+// an identifier the node reads, with a payload whose CRC is wrong for that message.
+Frame make_junk(std::mt19937& rng, double protocol_pct, PlantSummary& S) {
+  Frame f;
+  std::uniform_real_distribution<double> u(0.0, 100.0);
+  if (u(rng) < protocol_pct) {
+    static constexpr std::uint32_t ids[] = {kApexStateId, kGoalCommandId, kPlantHeartbeatId};
+    static constexpr std::uint16_t data_ids[] = {kApexStateDataId, kGoalCommandDataId, kPlantHeartbeatDataId};
+    const unsigned which = static_cast<unsigned>(rng() % 3u);
+    f.id = ids[which];
+    f.dlc = 8;
+    for (auto& b : f.data) b = static_cast<std::uint8_t>(rng() & 0xFFu);
+    if (e2e_crc_ok(f.data, data_ids[which])) f.data[0] = static_cast<std::uint8_t>(f.data[0] ^ 0x01u);
+    ++(which == 0 ? S.junk_apex : which == 1 ? S.junk_goal : S.junk_heartbeat);
+    return f;
+  }
+  do {
+    f.id = static_cast<std::uint32_t>(rng() % 0x800u);
+  } while (find_message(f) != nullptr);
+  f.dlc = static_cast<std::uint8_t>(rng() % 9u);
+  for (auto& b : f.data) b = static_cast<std::uint8_t>(rng() & 0xFFu);
+  for (int i = f.dlc; i < 8; ++i) f.data[i] = 0;
+  ++S.junk_foreign;
+  return f;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -110,7 +172,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     std::fprintf(stderr, "hil_plant: cannot open %s: %s\n", cfg.iface.c_str(), std::strerror(bus.last_errno()));
     return 2;
   }
-  FaultyBus fbus(bus, cfg.faults, cfg.seed, S);
+  FaultyBus fbus(bus, cfg.faults, cfg.lockstep, cfg.seed, S);
   std::mt19937 rng(cfg.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -139,24 +201,32 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
 
   // Reads the bus until `until_us` or (want >= 0) the answer for seq `want` arrived.
   // Returns true with the action in `got` if it did.
+  // Lockstep: with ack_ms >= 0 it returns once the node acknowledged bus time ack_ms (true if
+  // the answer arrived before that); `acked` tells an acknowledgement from the wall-time guard.
   long cur_step = -1;
   std::uint64_t cur_sent_us = 0;
+  Row row;                 // the step being run
+  Row* pending = nullptr;  // &row while its answer may arrive
+  long long ack_ms = -1;
+  bool acked = false, got_want = false;
   auto pump = [&](std::uint64_t until_us, long want, PlannedAction* got) -> bool {
+    got_want = false;
+    acked = false;
     for (;;) {
       const std::uint64_t now = SocketCan::monotonic_us();
       fbus.flush(now);
-      if (now - last_hb >= 100000) {  // 10 Hz plant heartbeat
+      if (!cfg.lockstep && now - last_hb >= 100000) {  // real time: 10 Hz plant heartbeat
         last_hb = now;
         PlantHeartbeat hb;
         hb.state = NodeState::operational;
         hb.uptime_ms = static_cast<std::uint32_t>((now - t0) / 1000);
         const long rej = S.rx_rejected;
         hb.rx_errors = static_cast<std::uint16_t>(std::min(rej, 65535L));
-        fbus.send(tx_hb.make(hb));
+        fbus.send(tx_hb.make(hb), kFaultHeartbeat);
       }
-      if (now >= until_us || g_stop) return false;
+      if (now >= until_us || g_stop) return got_want;
       std::uint64_t wait_until = std::min(until_us, fbus.next_release());
-      wait_until = std::min(wait_until, last_hb + 100000);
+      if (!cfg.lockstep) wait_until = std::min(wait_until, last_hb + 100000);
       const int wait_ms = wait_until > now ? static_cast<int>(std::min<std::uint64_t>((wait_until - now + 999) / 1000, 50)) : 0;
       Frame f;
       RxMeta meta;
@@ -168,10 +238,12 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
         const RxResult r = rx_action.on_frame(f, rx, rx);
         if (!r.usable()) { if (r.decode != DecodeStatus::wrong_id) ++S.rx_rejected; continue; }
         const PlannedAction& a = rx_action.latest();
-        if (want >= 0 && a.apex_seq == static_cast<std::uint16_t>(want)) {
+        if (want >= 0 && !got_want && a.apex_seq == static_cast<std::uint16_t>(want)) {
           *got = a;
+          got_want = true;
           latencies.push_back(static_cast<double>(rx - cur_sent_us));
-          return true;
+          if (ack_ms < 0) return true;  // lockstep: the step ends with the acknowledgement
+          continue;
         }
         const long back = static_cast<long>(static_cast<std::uint16_t>(static_cast<std::uint16_t>(cur_step) - a.apex_seq));
         if (back > 0 && back < 1000) ++S.late_answers;
@@ -181,13 +253,20 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
         if (!r.usable()) { if (r.decode != DecodeStatus::wrong_id) ++S.rx_rejected; continue; }
         ++S.status_frames;
         const PlannerStatus& ps = rx_status.latest();
+        if (pending && (pending->step & 0xFF) == ps.apex_seq_lo && pending->status < 0) {
+          pending->status = static_cast<int>(ps.status);
+          pending->iterations = ps.iterations;
+          pending->solve_us = ps.solve_time_us;
+          pending->min_margin = ps.min_margin;
+          continue;
+        }
         for (long i = static_cast<long>(rows.size()) - 1; i >= 0 && i >= static_cast<long>(rows.size()) - 4; --i) {
-          Row& row = rows[static_cast<std::size_t>(i)];
-          if ((row.step & 0xFF) == ps.apex_seq_lo && row.status < 0) {
-            row.status = static_cast<int>(ps.status);
-            row.iterations = ps.iterations;
-            row.solve_us = ps.solve_time_us;
-            row.min_margin = ps.min_margin;
+          Row& past = rows[static_cast<std::size_t>(i)];
+          if ((past.step & 0xFF) == ps.apex_seq_lo && past.status < 0) {
+            past.status = static_cast<int>(ps.status);
+            past.iterations = ps.iterations;
+            past.solve_us = ps.solve_time_us;
+            past.min_margin = ps.min_margin;
             break;
           }
         }
@@ -195,13 +274,54 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
         const RxResult r = rx_hb.on_frame(f, rx, rx);
         if (r.usable()) S.planner_rx_errors = rx_hb.latest().rx_errors;
         else if (r.decode != DecodeStatus::wrong_id) ++S.rx_rejected;
+        // Lockstep acknowledgement: the node has handled everything sent before bus time ack_ms.
+        PlannerHeartbeat hb;
+        if (ack_ms >= 0 && decode(f, hb) == DecodeStatus::ok && static_cast<long long>(hb.uptime_ms) >= ack_ms) {
+          acked = true;
+          if (want < 0 || got_want) return got_want;
+        }
       }
     }
   };
 
+  // Lockstep bus time: announced in PlantHeartbeat.Uptime, outside the fault model.
+  std::mt19937 junk_rng(cfg.seed * 2654435761u + 3u);
+  long long bus_ms = 0;
+  auto send_clock = [&](long long ms) {
+    PlantHeartbeat hb;
+    hb.state = NodeState::operational;
+    hb.uptime_ms = static_cast<std::uint32_t>(ms);
+    hb.rx_errors = static_cast<std::uint16_t>(std::min(S.rx_rejected, 65535L));
+    fbus.send_unfaulted(tx_hb.make(hb));
+    ++S.clock_frames;
+  };
+  const std::uint64_t guard_us = static_cast<std::uint64_t>(cfg.lockstep_timeout_ms * 1000.0);
+  int rc = 0;
+  if (cfg.lockstep) {
+    // Handshake: advance the bus clock by 1 ms until the node acknowledges it (it may still be
+    // opening its socket).
+    const std::uint64_t give_up = SocketCan::monotonic_us() + guard_us;
+    bool up = false;
+    while (!up && !g_stop && SocketCan::monotonic_us() < give_up) {
+      send_clock(++bus_ms);
+      ack_ms = bus_ms;
+      pump(SocketCan::monotonic_us() + 200000, -1, nullptr);
+      up = acked;
+    }
+    ack_ms = -1;
+    if (!up) {
+      std::fprintf(stderr, "hil_plant: the node never acknowledged the bus clock (planner_node --clock plant?)\n");
+      ++S.ack_timeouts;
+      rc = 3;
+    }
+  }
+
   std::uint64_t apex_wall = SocketCan::monotonic_us();
-  // Let the node see a goal and a heartbeat first.
-  for (long k = 0; k < cfg.steps && !g_stop; ++k) {
+  for (long k = 0; k < cfg.steps && !g_stop && rc == 0; ++k) {
+    if (cfg.lockstep) {
+      bus_ms += cfg.lockstep_period_ms;
+      send_clock(bus_ms);
+    }
     if (k % std::max(1L, cfg.goal_every) == 0) {
       goal.goal_id = static_cast<std::uint16_t>(goal.goal_id + 1);
       goal.y_goal = cfg.goal_y_min + (cfg.goal_y_max - cfg.goal_y_min) * uni(rng);
@@ -211,9 +331,10 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     }
     GoalCommand gq;  // what the node decodes (quantised)
     decode(encode(goal, 0), gq);
-    fbus.send(tx_goal.make(goal));  // refreshed every step (the node ignores repeats of the same goal)
+    fbus.send(tx_goal.make(goal), kFaultGoal);  // refreshed every step (the node ignores repeats)
 
-    Row row;
+    row = Row{};
+    pending = &row;
     row.step = k;
     row.t = t;
     row.x = x;
@@ -231,11 +352,16 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     as.xd = row.xd_meas;
     cur_step = k;
     cur_sent_us = SocketCan::monotonic_us();
-    fbus.send(tx_apex.make(as));
+    fbus.send(tx_apex.make(as), kFaultApex);
 
     std::uint64_t due;
     if (cfg.lockstep) {
-      due = cur_sent_us + static_cast<std::uint64_t>(cfg.lockstep_timeout_ms * 1000.0);
+      for (long j = 0; j < cfg.junk_per_step; ++j) fbus.send_unfaulted(make_junk(junk_rng, cfg.junk_protocol_pct, S));
+      fbus.release_all();
+      bus_ms += cfg.lockstep_deadline_ms;
+      send_clock(bus_ms);
+      ack_ms = bus_ms;
+      due = SocketCan::monotonic_us() + guard_us;
     } else {
       double drop = y - std::cos(held_alpha);
       if (drop <= 0) drop = y - std::cos(0.4);
@@ -244,6 +370,16 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     }
     PlannedAction a;
     const bool got = pump(due, k, &a);
+    if (cfg.lockstep) {
+      ack_ms = -1;
+      if (!acked) {
+        std::fprintf(stderr, "hil_plant: step %ld: no acknowledgement of bus time %lld ms within %.0f ms of wall time\n",
+                     k, bus_ms, cfg.lockstep_timeout_ms);
+        ++S.ack_timeouts;
+        rc = 3;
+        break;
+      }
+    }
     if (got) {
       ++S.answered;
       row.answered = 1;
@@ -265,6 +401,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     row.alpha = held_alpha;
     row.dL = held_dL;
     rows.push_back(row);
+    pending = nullptr;
 
     const sim::StepResult r = sim::step(params, y, xd, held_alpha, held_dL);
     rows.back().step_status = static_cast<int>(r.status);
@@ -290,10 +427,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     for (const auto& p : cfg.pushes)
       if (p.first == k) xd += p.second;
     t += step_time;
-    if (cfg.lockstep) {
-      // Pick up the status frame of this apex (it follows the action), briefly.
-      pump(SocketCan::monotonic_us() + 1000, -1, nullptr);
-    } else {
+    if (!cfg.lockstep) {
       apex_wall += static_cast<std::uint64_t>(step_time * time_unit_s * 1e6);
       pump(apex_wall, -1, nullptr);
     }
@@ -306,6 +440,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     stop.y = y;
     stop.xd = xd;
     for (int i = 0; i < 3; ++i) {  // not through the fault injector: the run is over
+      ++S.frames_sent;
       if (bus.send(tx_apex.make(stop), 20) != CanIoStatus::ok) ++S.send_failures;
       pump(SocketCan::monotonic_us() + 20000, -1, nullptr);
     }
@@ -376,7 +511,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
       std::fclose(f);
     }
   }
-  return 0;
+  return rc;
 }
 
 std::string summary_json(const PlantConfig& cfg, const PlantSummary& s) {
@@ -408,7 +543,25 @@ std::string summary_json(const PlantConfig& cfg, const PlantSummary& s) {
       cfg.faults.duplicate_pct, cfg.faults.delay_pct, cfg.faults.delay_ms, s.faults_drop, s.faults_corrupt,
       s.faults_duplicate, s.faults_delay, s.frames_sent, s.send_failures, s.rx_rejected, s.rx_foreign,
       s.kernel_drops, s.planner_rx_errors, s.wall_s);
-  return b;
+  std::string out(b);
+  out.pop_back();  // the closing brace: the per-message counts follow
+  static const char* names[kFaultMessages] = {"ApexState", "GoalCommand", "PlantHeartbeat"};
+  out += ", \"faults_by_message\": {";
+  for (int i = 0; i < kFaultMessages; ++i) {
+    const FaultCounts& c = s.faults[i];
+    std::snprintf(b, sizeof b, "%s\"%s\": {\"sent\": %ld, \"dropped\": %ld, \"corrupted\": %ld, \"duplicated\": %ld, "
+                  "\"delayed\": %ld}", i ? ", " : "", names[i], c.sent, c.dropped, c.corrupted, c.duplicated, c.delayed);
+    out += b;
+  }
+  std::snprintf(b, sizeof b,
+                "}, \"junk\": {\"per_step\": %ld, \"protocol_pct\": %.2f, \"foreign\": %ld, \"ApexState\": %ld, "
+                "\"GoalCommand\": %ld, \"PlantHeartbeat\": %ld}, \"lockstep\": {\"period_ms\": %ld, "
+                "\"deadline_ms\": %ld, \"delay_frames\": %d, \"clock_frames\": %ld, \"ack_timeouts\": %ld}}",
+                cfg.junk_per_step, cfg.junk_protocol_pct, s.junk_foreign, s.junk_apex, s.junk_goal, s.junk_heartbeat,
+                cfg.lockstep_period_ms, cfg.lockstep_deadline_ms, cfg.faults.delay_frames, s.clock_frames,
+                s.ack_timeouts);
+  out += b;
+  return out;
 }
 
 void print_summary(const PlantSummary& s, std::FILE* out) {
@@ -429,6 +582,10 @@ void print_summary(const PlantSummary& s, std::FILE* out) {
                     "send failures %ld; rejected %ld, foreign %ld, kernel drops %ld; planner RxErrors %ld\n",
                s.faults_drop, s.faults_corrupt, s.faults_duplicate, s.faults_delay, s.frames_sent, s.send_failures,
                s.rx_rejected, s.rx_foreign, s.kernel_drops, s.planner_rx_errors);
+  if (s.clock_frames > 0)
+    std::fprintf(out, "plant: lockstep: %ld clock frames, %ld acknowledgement timeouts; junk sent: %ld foreign, "
+                      "%ld ApexState, %ld GoalCommand, %ld PlantHeartbeat (bad CRC)\n",
+                 s.clock_frames, s.ack_timeouts, s.junk_foreign, s.junk_apex, s.junk_goal, s.junk_heartbeat);
 }
 
 }  // namespace fmp::hil

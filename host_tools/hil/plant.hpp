@@ -1,22 +1,42 @@
 // The aSLIP plant on the hopper bus: the true simulator (host_tools/sim) stepping apex to
 // apex, publishing ApexState (optionally noisy), applying the PlannedAction answering it at
 // touchdown (or holding the previous action: a deadline miss), with scenarios (random goal
-// sequences, pushes, sensor noise) and faults injected into its own frames (drop, corrupt,
-// duplicate, delay). It logs every step (CSV) and writes a summary (JSON + text).
+// sequences, pushes, sensor noise), faults injected into its own frames (drop, corrupt,
+// duplicate, delay) and junk traffic. It logs every step (CSV) and writes a summary (JSON +
+// text).
 //
 // Clocks:
-//  - lockstep: after publishing apex k the plant waits for the answer to k, at most
-//    `lockstep_timeout_ms`; nothing else is paced.
+//  - lockstep: the plant owns the clock, and nothing depends on how fast the machine runs.
+//    Bus time is announced in PlantHeartbeat.Uptime (ms); the node runs on it
+//    (planner_node --clock plant). Apex k is published at bus time V_k (one
+//    `lockstep_period_ms` apart), its answer is due at V_k + `lockstep_deadline_ms`. Each
+//    step sends, in this order: the clock frame V_k; GoalCommand and ApexState k (faults
+//    drawn per frame from the seeded generator); `junk_per_step` junk frames; the clock frame
+//    V_k + deadline. The node answers every frame as it reads it and heartbeats on every
+//    clock advance, after any answer due by then (fmp/node.hpp), so its PlannerHeartbeat
+//    with Uptime >= V_k + deadline is the acknowledgement that the step is complete: the
+//    answer for k has arrived by then or it never will. Waiting for it is bounded by
+//    `lockstep_timeout_ms` of wall time; a node that does not acknowledge ends the run with
+//    an error (a hang, never a deadline miss). Delayed frames are held back behind
+//    `delay_frames` later frames of the step (at the latest, to the step's end).
 //  - real time: nondimensional time runs at sqrt(l0/g) s per unit (l0 = leg_length_m,
 //    0.319 s for 1 m). The action for apex k is due at touchdown: the flight time from the
 //    apex to touchdown with the action currently held (the one the plant would fall back on),
 //    sqrt(2 (y - cos alpha_held)); if that leg would not reach the ground, with alpha = 0.4.
 //    The next apex is published when the whole step (flight, stance, flight) has elapsed.
+//    Delayed frames are held back `delay_ms`; heartbeats are 10 Hz and faulted like the rest.
+//    This is the measurement mode (latency, misses under wall-clock load); lockstep is the
+//    test mode.
 //
 // "Answered": an apex k is answered when a usable PlannedAction with ApexSeq = k arrives after
-// ApexState k was published and before its deadline (lockstep: the timeout). An apex not
-// answered is a deadline miss: the plant applies the previous action again (held) and counts
-// it. Answers arriving later are counted as late and not used.
+// ApexState k was published and before its deadline. An apex not answered is a deadline miss:
+// the plant applies the previous action again (held) and counts it. Answers arriving later are
+// counted as late and not used.
+//
+// Junk (lockstep): standard frames of random identifier, length and payload off the
+// protocol's identifiers, and a share `junk_protocol_pct` on the identifiers the node reads
+// (ApexState, GoalCommand, PlantHeartbeat) with a payload whose CRC is made wrong, so the node
+// must reject exactly those.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -27,14 +47,26 @@ namespace fmp::hil {
 
 struct FaultConfig {
   double drop_pct = 0, corrupt_pct = 0, duplicate_pct = 0, delay_pct = 0;  // of plant frames
-  double delay_ms = 5;  // how long a delayed frame is held back
+  double delay_ms = 5;   // real time: how long a delayed frame is held back
+  int delay_frames = 3;  // lockstep: how many later frames of the step a delayed one waits for
+};
+
+// Faults injected, per message the plant sends (index: kFaultApex, kFaultGoal, kFaultHeartbeat).
+inline constexpr int kFaultApex = 0, kFaultGoal = 1, kFaultHeartbeat = 2, kFaultMessages = 3;
+struct FaultCounts {
+  long sent = 0;  // frames of this message handed to the injector
+  long dropped = 0, corrupted = 0, duplicated = 0, delayed = 0;
 };
 
 struct PlantConfig {
   std::string iface = "vcan0";
   long steps = 1000;
   bool lockstep = true;
-  double lockstep_timeout_ms = 500;
+  double lockstep_timeout_ms = 10000;  // wall-time bound on one acknowledgement (a hang guard)
+  long lockstep_period_ms = 100;       // bus time between apexes
+  long lockstep_deadline_ms = 50;      // bus time from an apex to its answer's deadline
+  long junk_per_step = 0;              // lockstep junk frames per step
+  double junk_protocol_pct = 0;        // share of them on the node's identifiers (bad CRC)
   double leg_length_m = 1.0;  // real time: time unit sqrt(l0/g)
   unsigned seed = 1;
   long goal_every = 20;       // a new random goal every K steps
@@ -62,6 +94,10 @@ struct PlantSummary {
   double track_reached = 0;                       // share of goal segments within 0.05 (weighted)
   double lat_median_us = 0, lat_p99_us = 0, lat_max_us = 0;
   long faults_drop = 0, faults_corrupt = 0, faults_duplicate = 0, faults_delay = 0, frames_sent = 0;
+  FaultCounts faults[kFaultMessages] = {};
+  long junk_foreign = 0, junk_apex = 0, junk_goal = 0, junk_heartbeat = 0;  // lockstep junk sent
+  long clock_frames = 0;                  // lockstep: PlantHeartbeats carrying bus time
+  long ack_timeouts = 0;                  // lockstep: the node did not acknowledge in time
   long send_failures = 0;
   long rx_rejected = 0, rx_foreign = 0;  // frames the plant rejected / did not know
   long kernel_drops = 0;
@@ -69,7 +105,8 @@ struct PlantSummary {
   double wall_s = 0;
 };
 
-// Runs the scenario on the bus. Returns 0 on a completed run, 2 on a bus/setup error.
+// Runs the scenario on the bus. Returns 0 on a completed run, 2 on a bus/setup error, 3 when
+// a lockstep node stopped acknowledging (the summary holds the steps run until then).
 int run_plant(const PlantConfig& cfg, PlantSummary& out);
 
 std::string summary_json(const PlantConfig& cfg, const PlantSummary& s);

@@ -176,7 +176,20 @@ int run_plant(int argc, char** argv) {
   const char* iface = arg(argc, argv, "--iface", "vcan0");
   const auto count = static_cast<std::uint32_t>(std::atol(arg(argc, argv, "--count", "1000")));
   const auto period_us = static_cast<std::uint64_t>(std::atol(arg(argc, argv, "--period-us", "2000")));
-  const int answer_timeout_ms = std::atoi(arg(argc, argv, "--answer-timeout-ms", "200"));
+  // A hang guard, not a deadline: the node answers every usable frame it reads.
+  const int answer_timeout_ms = std::atoi(arg(argc, argv, "--answer-timeout-ms", "10000"));
+  // Junk by count: so many random foreign frames, and so many frames on the ApexState
+  // identifier with a bad CRC, after every apex (lockstep with the run, not a wall-clock rate).
+  const long junk_per_apex = std::atol(arg(argc, argv, "--junk-per-apex", "0"));
+  const long bad_crc_per_apex = std::atol(arg(argc, argv, "--bad-crc-per-apex", "0"));
+  std::uint64_t junk_sent = 0, bad_crc_sent = 0;
+  std::uint32_t jstate = 0x2545F491u;
+  auto next_junk = [&]() {
+    jstate ^= jstate << 13;
+    jstate ^= jstate >> 17;
+    jstate ^= jstate << 5;
+    return jstate;
+  };
   SocketCan bus;
   if (open_bus(bus, iface)) return 2;
 
@@ -262,6 +275,25 @@ int run_plant(int argc, char** argv) {
         break;
       }
     }
+    for (long j = 0; j < junk_per_apex; ++j) {
+      Frame junk;
+      do {
+        junk.id = next_junk() % 0x800u;
+      } while (find_message(junk) != nullptr);
+      junk.dlc = static_cast<std::uint8_t>(next_junk() % 9u);
+      for (std::uint8_t i = 0; i < junk.dlc; ++i) junk.data[i] = static_cast<std::uint8_t>(next_junk());
+      send(junk);
+      ++junk_sent;
+    }
+    for (long j = 0; j < bad_crc_per_apex; ++j) {
+      Frame junk;
+      junk.id = ApexState::kId;
+      junk.dlc = 8;
+      for (auto& b : junk.data) b = static_cast<std::uint8_t>(next_junk());
+      if (e2e_crc_ok(junk.data, ApexState::kDataId)) junk.data[0] = static_cast<std::uint8_t>(junk.data[0] ^ 1u);
+      send(junk);
+      ++bad_crc_sent;
+    }
     if (k % 10 == 0) {
       PlantHeartbeat hb;
       hb.state = NodeState::operational;
@@ -299,6 +331,8 @@ int run_plant(int argc, char** argv) {
               "status frames %u fallbacks %u; foreign frames seen %llu; send failures %llu; kernel drops %u\n",
               expected, answered, missed, wrong_content, unexpected, late, statuses, fallbacks,
               (unsigned long long)foreign, (unsigned long long)send_fail, bus.rx_dropped());
+  std::printf("plant: junk sent: %llu foreign, %llu on ApexState with a bad CRC\n", (unsigned long long)junk_sent,
+              (unsigned long long)bad_crc_sent);
   std::printf("plant: round-trip latency over the bus: median %.0f us, p99 %.0f us, max %.0f us\n",
               pct(0.5), pct(0.99), latency_us.empty() ? 0.0 : latency_us.back());
   const bool ok = missed == 0 && wrong_content == 0 && unexpected == 0 && send_fail == 0 &&

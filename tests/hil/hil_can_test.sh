@@ -1,6 +1,6 @@
 #!/bin/sh
 # Runs inside the guest (or on a host with vcan0): node + plant as two processes on vcan0,
-# cangen junk at high load, candump capturing the run, the log decoded afterwards.
+# junk traffic by count, candump capturing the run, the log decoded afterwards.
 # Usage: hil_can_test.sh PEER_BINARY OUT_DIR [APEX_COUNT]
 set -u
 PEER=$1
@@ -10,28 +10,23 @@ IF=${FMP_HIL_IFACE:-vcan0}
 mkdir -p "$OUT"
 rm -f "$OUT"/candump.log "$OUT"/node.txt "$OUT"/plant.txt "$OUT"/decode.txt
 
-candump -L "$IF" > "$OUT/candump.log" 2> "$OUT/candump.err" &
+candump -L -r 8388608 "$IF" > "$OUT/candump.log" 2> "$OUT/candump.err" &
 DUMP=$!
 "$PEER" node --iface "$IF" --idle-timeout-s 60 > "$OUT/node.txt" 2>&1 &
 NODE=$!
 sleep 0.3
-# Junk: random ids/lengths/payloads at ~5000 frames/s, plus frames on the ApexState id with a
-# bad CRC (payload 00 11 .. 77: CRC would be 0x60, byte 0 is 0x00).
-cangen "$IF" -g 0.2 -n 25000 > /dev/null 2>&1 &
-J1=$!
-cangen "$IF" -g 1 -n 5000 -I 100 -L 8 -D 0011223344556677 > /dev/null 2>&1 &
-J2=$!
-"$PEER" plant --iface "$IF" --count "$N" --period-us 2000 --answer-timeout-ms 1000 > "$OUT/plant.txt" 2>&1
+# Junk by count, sent by the plant after every apex: 10 random frames on foreign identifiers
+# and 2 on the ApexState identifier with a bad CRC (the node must reject them), so the test
+# does not depend on how fast cangen or the guest runs.
+"$PEER" plant --iface "$IF" --count "$N" --period-us 2000 --junk-per-apex 10 --bad-crc-per-apex 2 > "$OUT/plant.txt" 2>&1
 PRC=$?
 wait $NODE
 NRC=$?
-kill $J1 $J2 2>/dev/null
-wait $J1 $J2 2>/dev/null
 sleep 0.2
 kill $DUMP 2>/dev/null
 wait $DUMP 2>/dev/null
-# candump drops frames under the cangen flood (it logged 79-95 % of the run here): the log
-# must decode cleanly, but need only hold a quarter of the run.
+# candump can lose frames when the guest is starved (its socket overflows): the log must
+# decode cleanly and hold at least a quarter of the run.
 "$PEER" decode-log "$OUT/candump.log" --min-ok $((N / 4)) > "$OUT/decode.txt" 2>&1
 DRC=$?
 

@@ -3,8 +3,10 @@
 # aSLIP plant (hil_plant) as two processes on vcan0, candump capturing the bus, optional cangen
 # junk; afterwards the candump log is decoded with the firmware/DBC decoder (candump_decode).
 #   hil_closed_loop.sh BIN_DIR OUT_DIR NAME [--junk GAP_MS] [--junk-procs K] [--node "ARGS"] -- PLANT_ARGS...
-# --junk: K cangen processes (default 1), each sending a random frame every GAP_MS ms.
-# Writes OUT_DIR/NAME.{csv,json,node.txt,plant.txt,candump.log,decode.txt}. Exit status:
+# --junk: K cangen processes (default 1), each sending a random frame every GAP_MS ms: wall-clock
+# load for real-time measurements (scripts/hil-bench.sh). Lockstep tests inject junk by count
+# through the plant instead (hil_plant --junk-per-step), so they do not depend on load.
+# Writes OUT_DIR/NAME.{csv,json,node.json,node.txt,plant.txt,candump.log,decode.txt,decode.json}. Exit status:
 # 0 if both processes exited 0 and the log decoded; else 1. The numbers are judged by the
 # caller (hil_check.sh) so that a failure says which one.
 set -u
@@ -20,14 +22,19 @@ while [ $# -gt 0 ]; do
   esac
 done
 IF=${FMP_HIL_IFACE:-vcan0}
+END_MARK=7FF#464D50454E44  # "FMPEND"
 mkdir -p "$OUT"
 P="$OUT/$NAME"
-rm -f "$P".csv "$P".json "$P".node.txt "$P".plant.txt "$P".candump.log "$P".decode.txt
+rm -f "$P".csv "$P".json "$P".node.json "$P".node.txt "$P".plant.txt "$P".candump.log "$P".decode.txt
 
-candump -L "$IF" > "$P.candump.log" 2> "$P.candump.err" &
+# -d: candump reports the frames its own socket dropped (DROPCOUNT lines, counted by
+# candump_decode), so the log can be checked exactly; -r 64 MiB and a log on the local tmpfs
+# (copied out afterwards) let it keep up with a lockstep run, which is paced by the node only.
+LOG=$(mktemp /tmp/fmp-candump.XXXXXX)
+candump -L -d -r 67108864 "$IF" > "$LOG" 2> "$P.candump.err" &
 DUMP=$!
 # shellcheck disable=SC2086
-"$BIN/planner_node" --iface "$IF" $NODE_ARGS --duration-s 3000 > "$P.node.txt" 2>&1 &
+"$BIN/planner_node" --iface "$IF" $NODE_ARGS --duration-s 3000 --summary "$P.node.json" > "$P.node.txt" 2>&1 &
 NODE=$!
 JPID=""
 if [ -n "$JUNK" ]; then
@@ -50,9 +57,15 @@ wait $NODE
 NRC=$?
 # shellcheck disable=SC2086
 [ -n "$JPID" ] && { kill $JPID 2> /dev/null; wait $JPID 2> /dev/null; }
-sleep 0.2
+# An end marker (foreign identifier 0x7FF): once candump has logged it, it has logged or
+# reported dropped every frame before it, however far behind it ran.
+cansend "$IF" "$END_MARK"
+i=0
+until grep -q "$END_MARK" "$LOG" 2> /dev/null || [ $i -ge 600 ]; do sleep 0.1; i=$((i + 1)); done
 kill $DUMP 2> /dev/null
 wait $DUMP 2> /dev/null
+cp "$LOG" "$P.candump.log"
+rm -f "$LOG"
 "$BIN/candump_decode" "$P.candump.log" --json "$P.decode.json" > "$P.decode.txt" 2>&1
 DRC=$?
 cat "$P.node.txt" "$P.plant.txt" "$P.decode.txt"

@@ -238,35 +238,73 @@ TEMPLATE_TEST_CASE("node: a zero solve budget or a deadline too close gives a fl
   }
 }
 
-TEMPLATE_TEST_CASE("node: a missing apex is answered once per step from the predicted state", "[node]",
+TEMPLATE_TEST_CASE("node: a missing apex is answered from the predicted state, on the apex grid", "[node]",
                    double, float) {
   NodeConfig<TestType> cfg = base_config<TestType>();
-  cfg.missing_state_timeout_us = 50000;
+  cfg.missing_state_timeout_us = 20000;  // slack after the expected arrival
   cfg.max_predicted = 2;
   Rig<TestType> r(cfg);
   r.goal(1.05, 0.3);
+  auto tick_at = [&](std::uint64_t t) {
+    r.clock.t = t;
+    r.node->tick(r.clock);
+    r.drain();
+  };
+  const std::uint64_t t0 = r.clock.t;
   r.apex(10, 1.05, 0.2);
-  REQUIRE(r.answer().first.source == ActionSource::plan);
-  r.clock.t += 40000;
-  r.node->tick(r.clock);
-  r.drain();
-  CHECK(r.out.size() == 2);  // not yet
-  r.clock.t += 20000;
-  r.node->tick(r.clock);
-  r.drain();
-  auto [a, s] = r.answer(2);
-  CHECK(a.apex_seq == 11);
+  tick_at(t0 + 500000);
+  CHECK(r.out.size() == 2);  // one apex: no period measured yet, nothing is predicted
+  r.clock.t = t0 + 600000;  // apex 11, 600 ms after apex 10: the period
+  r.apex(11, 1.05, 0.2);
+  const std::uint64_t t1 = r.clock.t;
+  REQUIRE(r.out.size() == 4);
+  // The next apex is due at t1 + 600 ms: not missing before t1 + 620 ms, even though the
+  // last answer is long past (the old rule, "timeout after the last answer", fired here).
+  tick_at(t1 + 30000);
+  tick_at(t1 + 600000);
+  tick_at(t1 + 619999);
+  CHECK(r.out.size() == 4);
+  tick_at(t1 + 620000);
+  auto [a, s] = r.answer(4);
+  CHECK(a.apex_seq == 12);
   CHECK(a.fallback);
   CHECK(s.fallback);
   CHECK(r.node->last_decision().reason == FallbackReason::missing_state);
-  r.clock.t += 60000;
+  // The next prediction stays on the grid: apex 13 expected at t1 + 1200 ms.
+  tick_at(t1 + 1000000);
+  tick_at(t1 + 1219999);
+  CHECK(r.out.size() == 6);
+  tick_at(t1 + 1220000);
+  REQUIRE(r.out.size() == 8);
+  CHECK(r.answer(6).first.apex_seq == 13);
+  tick_at(t1 + 1820000);  // max_predicted = 2: no third
+  tick_at(t1 + 2500000);
+  CHECK(r.out.size() == 8);
+  CHECK(r.node->counters().fallback_reason[static_cast<int>(FallbackReason::missing_state)] == 2);
+  // A real apex again: answered, and the prediction budget is back.
+  r.clock.t = t1 + 2600000;
+  r.apex(14, 1.05, 0.2);
+  REQUIRE(r.out.size() == 10);
+  CHECK(r.answer(8).first.apex_seq == 14);
+}
+
+TEST_CASE("node: a tick's missing-state answer is queued before its heartbeat", "[node]") {
+  NodeConfig<double> cfg = base_config<double>();
+  cfg.missing_state_timeout_us = 10000;
+  cfg.heartbeat_period_us = 1;  // a heartbeat whenever the clock advanced
+  Rig<double> r(cfg);
+  r.goal(1.05, 0.3);
+  r.apex(1, 1.05, 0.2);
+  r.clock.t += 100000;
+  r.apex(2, 1.05, 0.2);
+  r.out.clear();
+  r.clock.t += 110000;  // apex 3 is 10 ms overdue
   r.node->tick(r.clock);
   r.drain();
-  r.clock.t += 60000;
-  r.node->tick(r.clock);  // max_predicted = 2: no third
-  r.drain();
-  CHECK(r.out.size() == 6);
-  CHECK(r.node->counters().fallback_reason[static_cast<int>(FallbackReason::missing_state)] == 2);
+  REQUIRE(r.out.size() == 3);
+  CHECK(r.out[0].id == kPlannedActionId);
+  CHECK(r.out[1].id == kPlannerStatusId);
+  CHECK(r.out[2].id == kPlannerHeartbeatId);
 }
 
 TEMPLATE_TEST_CASE("node: corrupted, repeated, out-of-sequence and foreign frames are counted and ignored",

@@ -43,10 +43,17 @@
 //   fallback at its values (it is the freshest measurement there is). Repeated and
 //   out-of-sequence ApexStates are not used and not answered (the answer for that apex went
 //   out already, or the frame is not trustworthy).
-// - Missing state: with `missing_state_timeout_us` > 0, when no ApexState arrives for that
-//   long after the last answer, the node answers the next ApexSeq itself with a fallback at
-//   the state the learned return map predicts from the last state and action
-//   (P(s, a)), at most `max_predicted` times in a row.
+// - Missing state: with `missing_state_timeout_us` > 0, the node expects the next ApexState
+//   one apex period after the last (the period is measured between the last two consecutive
+//   ApexStates). When none has arrived `missing_state_timeout_us` after that expected time, it
+//   answers the next ApexSeq itself with a fallback at the state the learned return map
+//   predicts from the last state and action (P(s, a)), and expects the one after a period
+//   later; at most `max_predicted` times in a row. Measuring from the expected arrival, not
+//   from the last answer, keeps consecutive predictions on the apex grid and never predicts
+//   an apex that is merely not due yet.
+// - The missing-state answer of a tick() is queued before its heartbeat, so a heartbeat with
+//   Uptime t follows every answer the node gave up to t (a lockstep plant uses this as an
+//   acknowledgement).
 // - Bad frames (decode errors, E2E rejections) are counted per message and reason, ignored.
 // - Heartbeats every heartbeat_period_us from tick(): operational after a plan, degraded
 //   after a fallback, booting before the first answer.
@@ -79,7 +86,8 @@ struct NodeConfig {
   std::uint64_t state_timeout_us = 2000000;   // E2E re-sync after a gap this long
   std::uint64_t goal_timeout_us = 0;          // goal expires without a refresh (0: never)
   std::uint64_t heartbeat_period_us = 100000; // 0: no heartbeats
-  std::uint64_t missing_state_timeout_us = 0; // 0: never answer a missing apex
+  std::uint64_t missing_state_timeout_us = 0; // slack after the expected next apex; 0: never
+                                              // answer a missing apex
   std::uint8_t max_predicted = 3;             // consecutive predicted answers at most
   std::uint8_t max_delta_counter = 6;         // E2E: accepted counter jump (lost frames + 1)
   Scalar fallback_epsilon = Scalar(-1);       // validity threshold of previous_plan;
@@ -228,6 +236,8 @@ class PlannerNode {
     outbox_.clear();
     has_goal_ = goal_changed_ = has_plan_ = has_last_ = false;
     predicted_ = 0;
+    expected_apex_us_ = apex_period_us_ = 0;
+    last_apex_real_ = false;
     last_plan_ok_ = false;
     ready_ = true;
     return Status::solved;
@@ -293,6 +303,20 @@ class PlannerNode {
     if (!ready_) return;
     const std::uint64_t now = clock.now_us();
     if (!started_) start(now);
+    if (cfg_.missing_state_timeout_us > 0 && has_last_ && apex_period_us_ > 0 && predicted_ < cfg_.max_predicted &&
+        now >= expected_apex_us_ + apex_period_us_ + cfg_.missing_state_timeout_us) {
+      // Predict the apex that did not arrive from the last state and action.
+      typename Mlp<Scalar, PModel>::Input in;
+      typename Mlp<Scalar, PModel>::Output p;
+      in << last_state_(0), last_state_(1), last_action_(0), last_action_(1);
+      Vec2 s(std::numeric_limits<Scalar>::quiet_NaN(), Scalar(0));
+      if (P_.evaluate(in, p) == Status::solved) s = Vec2(p(1), p(2));
+      ++predicted_;
+      expected_apex_us_ += apex_period_us_;
+      last_apex_real_ = false;
+      const std::uint16_t seq = static_cast<std::uint16_t>(last_seq_ + 1u);
+      answer_fallback(seq, s, FallbackReason::missing_state, Status::bad_input, false);
+    }
     if (cfg_.heartbeat_period_us > 0 && now - last_heartbeat_us_ >= cfg_.heartbeat_period_us) {
       last_heartbeat_us_ = now;
       can::PlannerHeartbeat hb;
@@ -303,19 +327,8 @@ class PlannerNode {
       send(tx_hb_.make(hb));
       ++counters_.heartbeats;
     }
-    if (cfg_.missing_state_timeout_us > 0 && has_last_ && predicted_ < cfg_.max_predicted &&
-        now > last_answer_us_ && now - last_answer_us_ >= cfg_.missing_state_timeout_us) {
-      // Predict the apex that did not arrive from the last state and action.
-      typename Mlp<Scalar, PModel>::Input in;
-      typename Mlp<Scalar, PModel>::Output p;
-      in << last_state_(0), last_state_(1), last_action_(0), last_action_(1);
-      Vec2 s(std::numeric_limits<Scalar>::quiet_NaN(), Scalar(0));
-      if (P_.evaluate(in, p) == Status::solved) s = Vec2(p(1), p(2));
-      ++predicted_;
-      const std::uint16_t seq = static_cast<std::uint16_t>(last_seq_ + 1u);
-      answer_fallback(seq, s, FallbackReason::missing_state, Status::bad_input, false, now);
-    }
   }
+
   void tick(std::uint64_t now_us) { tick(node_detail::FixedClock{now_us}); }
 
   Outbox& outbox() noexcept { return outbox_; }
@@ -376,6 +389,12 @@ class PlannerNode {
     const Vec2 s(Scalar(m.y), Scalar(m.xd));
     const bool reset = m.mode == can::ApexMode::reset_after_fall;
     if (reset) has_plan_ = false;  // the last plan assumed a hop that did not happen
+    // The apex period, measured between two consecutive received ApexStates.
+    if (has_last_ && last_apex_real_ && m.apex_seq == static_cast<std::uint16_t>(last_seq_ + 1u) &&
+        rx_time_us > expected_apex_us_)
+      apex_period_us_ = rx_time_us - expected_apex_us_;
+    expected_apex_us_ = rx_time_us;
+    last_apex_real_ = true;
     predicted_ = 0;
     FallbackReason reason = forced;
     if (reason == FallbackReason::none) {
@@ -392,7 +411,7 @@ class PlannerNode {
     }
     if (reason != FallbackReason::none) {
       const Status st = reason == FallbackReason::deadline ? Status::time_limit : Status::bad_input;
-      answer_fallback(m.apex_seq, s, reason, st, false, now);
+      answer_fallback(m.apex_seq, s, reason, st, false);
       return;
     }
     // Plan: warm when the previous apex was answered by a plan for this same goal.
@@ -404,7 +423,7 @@ class PlannerNode {
     ++counters_.planner_status[static_cast<unsigned>(st) < 9 ? static_cast<unsigned>(st) : 8];
     if (scratch_.solve_us > counters_.solve_us_max) counters_.solve_us_max = scratch_.solve_us;
     if (st != Status::solved) {
-      answer_fallback(m.apex_seq, s, FallbackReason::planner_failed, st, true, clock.now_us(), &scratch_);
+      answer_fallback(m.apex_seq, s, FallbackReason::planner_failed, st, true, &scratch_);
       return;
     }
     plan_ = scratch_;
@@ -423,11 +442,11 @@ class PlannerNode {
     d.warm = warm;
     ++counters_.plans;
     last_plan_ok_ = true;
-    emit(d, plan_.min_margin, plan_.iterations, plan_.solve_us, clock.now_us());
+    emit(d, plan_.min_margin, plan_.iterations, plan_.solve_us);
   }
 
   void answer_fallback(std::uint16_t seq, const Vec2& s, FallbackReason reason, Status st, bool ran,
-                       std::uint64_t now, const PlanType* attempt = nullptr) {
+                       const PlanType* attempt = nullptr) {
     Decision d;
     d.apex_seq = seq;
     d.state = s;
@@ -471,10 +490,10 @@ class PlannerNode {
     last_plan_ok_ = false;
     const int iters = attempt ? attempt->iterations : 0;
     const std::uint64_t us = attempt ? attempt->solve_us : 0;
-    emit(d, d.margin, iters, us, now);
+    emit(d, d.margin, iters, us);
   }
 
-  void emit(const Decision& d, Scalar min_margin, int iterations, std::uint64_t solve_us, std::uint64_t now) {
+  void emit(const Decision& d, Scalar min_margin, int iterations, std::uint64_t solve_us) {
     const bool fb = d.source != can::ActionSource::plan;
     can::PlannedAction pa;
     pa.fallback = fb;
@@ -497,7 +516,6 @@ class PlannerNode {
     last_seq_ = d.apex_seq;
     last_state_ = d.state;
     last_action_ = d.action;
-    last_answer_us_ = now;
     state_ = fb ? can::NodeState::degraded : can::NodeState::operational;
   }
 
@@ -517,11 +535,13 @@ class PlannerNode {
   can::NodeState state_ = can::NodeState::booting;
   Scalar eps_ = Scalar(0.03);
   Vec2 goal_ = Vec2::Zero(), last_state_ = Vec2::Zero(), last_action_ = Vec2::Zero();
-  std::uint64_t goal_time_us_ = 0, start_us_ = 0, last_heartbeat_us_ = 0, last_answer_us_ = 0;
+  std::uint64_t goal_time_us_ = 0, start_us_ = 0, last_heartbeat_us_ = 0;
+  std::uint64_t expected_apex_us_ = 0;  // reception (or, when predicted, expected) time of the last apex
+  std::uint64_t apex_period_us_ = 0;    // 0: not measured yet
   std::uint16_t goal_id_ = 0, plan_seq_ = 0, last_seq_ = 0;
   std::uint8_t predicted_ = 0;
   bool ready_ = false, started_ = false, has_goal_ = false, goal_changed_ = false, has_plan_ = false,
-       has_last_ = false, last_plan_ok_ = false;
+       has_last_ = false, last_plan_ok_ = false, last_apex_real_ = false;
 };
 
 }  // namespace fmp
