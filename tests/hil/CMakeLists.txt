@@ -62,7 +62,7 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
   # exactly (hil_check.py --exact-faults).
   add_test(NAME hil_faults
     COMMAND ${hil_scn} 240 ${hil_bin} ${hil_out} faults_3k
-            "--all-answered --max-misses 0 --exact-faults --exact-log --max-falls 1 --models ${hil_models}"
+            "--all-answered --max-misses 0 --exact-faults --exact-log --max-falls 0 --models ${hil_models}"
             --node "${node_lockstep} --margin on --missing-timeout-ms 25"
             -- --steps 3000 --seed 2 --goal-every 20
                --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-frames 3

@@ -371,11 +371,44 @@ TEMPLATE_TEST_CASE("node: the max-margin action beats random actions for its sta
     CHECK(a(0) <= TestType(0.6));
     CHECK(a(1) >= TestType(-0.05));
     CHECK(a(1) <= TestType(0.15));
+    // The search passes over actions whose predicted next apex leaves the state box.
+    CHECK(r.node->next_state_in_box(s, a));
     for (int j = 0; j < 25; ++j) {
       const Vec2 b(TestType(ua(rng)), TestType(ud(rng)));
-      CHECK(best >= r.node->margin(s, b));
+      if (r.node->next_state_in_box(s, b)) CHECK(best >= r.node->margin(s, b));
     }
   }
+}
+
+TEMPLATE_TEST_CASE("node: the max-margin fallback keeps the true next apex in the state box", "[node]", double,
+                   float) {
+  Rig<TestType> r;
+  using Vec2 = typename Rig<TestType>::Node::Vec2;
+  // The first state is the predicted one of a HIL run (hil_faults, seed 2, step 709) where the
+  // largest-margin action over the whole box (dL = 0.15) threw the hopper to y = 1.41, outside
+  // the box, and the next step slipped.
+  std::vector<Vec2> states{Vec2(TestType(1.02), TestType(0.155))};
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> uy(0.85, 1.2), ux(-0.9, 0.9);
+  for (int k = 0; k < 40; ++k) states.emplace_back(TestType(uy(rng)), TestType(ux(rng)));
+  // Judged where the model finds a valid action at all (best margin >= epsilon): below the
+  // touchdown height no action is valid, whatever the search does.
+  int judged = 0, in_box = 0;
+  for (const Vec2& s : states) {
+    TestType best = 0;
+    const Vec2 a = r.node->max_margin_action(s, &best);
+    if (best < r.node->fallback_epsilon()) continue;
+    ++judged;
+    const sim::StepResult st = sim::step(sim::Params{}, double(s(0)), double(s(1)), double(a(0)), double(a(1)));
+    // The learned return map's error is about 0.01 near the box edge: a small tolerance.
+    const double tol = 0.02;
+    const bool inside = st.status == sim::StepStatus::valid && st.y1 >= 0.8 - tol && st.y1 <= 1.2 + tol &&
+                        st.xd1 >= -1 - tol && st.xd1 <= 1 + tol;
+    in_box += inside;
+    if (&s == &states.front()) CHECK(inside);
+  }
+  CHECK(judged >= 25);
+  CHECK(in_box == judged);
 }
 
 TEST_CASE("node: heartbeats are periodic and report the state", "[node]") {

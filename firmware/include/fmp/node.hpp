@@ -26,11 +26,13 @@
 //   changed, a fallback or a gap in between, a reset after a fall).
 // - Otherwise a FALLBACK (Fallback = 1), chosen for the measured state s:
 //     1. previous_plan: the next action of the last valid plan (a_{k} for the apex k steps
-//        after the one it was planned for, k < N), if its learned margin M(s, a) >= epsilon;
-//     2. max_margin: else the action of greatest M(s, a) over the action box, a bounded
-//        search (a kGridAlpha x kGridDl grid, then two kRefine x kRefine refinements around
-//        the best point at a quarter, then a sixteenth of the grid spacing: 117 + 48 model
-//        evaluations, fixed work);
+//        after the one it was planned for, k < N), if its learned margin M(s, a) >= epsilon
+//        and the learned return map keeps the next apex P(s, a) inside the state box;
+//     2. max_margin: else the action of greatest M(s, a) over the action box whose next apex
+//        P(s, a) stays in the state box, a bounded search (a kGridAlpha x kGridDl grid, then
+//        two kRefine x kRefine refinements around the best point at a quarter, then a
+//        sixteenth of the grid spacing: 117 + 48 evaluations of M, and of P only for the
+//        candidates that improve the best so far);
 //     3. hold: the last action sent, only if s is not finite (nothing to evaluate M at).
 //   The PlannerStatus then carries the planner's status when it ran and failed, else
 //   bad_input (missing goal, stale or out-of-box state) or time_limit (no time to solve);
@@ -348,10 +350,23 @@ class PlannerNode {
     return m(0);
   }
 
-  // The action of greatest learned margin for state s (bounded grid search + one refinement).
+  // Whether the learned return map keeps the next apex inside the state box (false if it
+  // cannot be evaluated). The spec does not count leaving the box as a failure of the step,
+  // but outside it the models know nothing, so a fallback must not steer there.
+  bool next_state_in_box(const Vec2& s, const Vec2& a) const {
+    typename Mlp<Scalar, PModel>::Input in;
+    typename Mlp<Scalar, PModel>::Output p;
+    in << s(0), s(1), a(0), a(1);
+    return P_.evaluate(in, p) == Status::solved && Box::contains_state(p(1), p(2));
+  }
+
+  // The action of greatest learned margin for state s whose predicted next apex stays in the
+  // state box (bounded grid search + two refinements); if no grid action keeps it in the box,
+  // the action of greatest margin.
   Vec2 max_margin_action(const Vec2& s, Scalar* best_margin = nullptr) const {
     return max_margin_action_grid<Scalar, Box, kGridAlpha, kGridDl, kRefine>(
-        [this](const Vec2& st, const Vec2& a) { return margin(st, a); }, s, best_margin);
+        [this](const Vec2& st, const Vec2& a) { return margin(st, a); },
+        [this](const Vec2& st, const Vec2& a) { return next_state_in_box(st, a); }, s, best_margin);
   }
 
  private:
@@ -455,13 +470,14 @@ class PlannerNode {
     d.planner_ran = ran;
     bool chosen = false;
     if (s.allFinite()) {
-      // 1. The next action of the last valid plan, if still valid at the measured state.
+      // 1. The next action of the last valid plan, if still valid at the measured state and
+      //    its next apex stays in the box.
       if (has_plan_) {
         const std::uint16_t k = static_cast<std::uint16_t>(seq - plan_seq_);
         if (k >= 1 && k < N) {
           const Vec2 a = plan_.actions.col(k);
           const Scalar mg = margin(s, a);
-          if (std::isfinite(mg) && mg >= eps_) {
+          if (std::isfinite(mg) && mg >= eps_ && next_state_in_box(s, a)) {
             d.action = a;
             d.margin = mg;
             d.source = can::ActionSource::previous_plan;
