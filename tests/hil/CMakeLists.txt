@@ -14,21 +14,22 @@ set(hil_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 # Two processes over vcan0 (node + plant) with injected faults, junk frames by count and
 # a candump log decoded afterwards. Exit 77 (skipped) when neither vcan nor UML is available.
 add_test(NAME hil_can_two_process
-  COMMAND ${FMP_HIL_RUN} --timeout 240 --rw ${hil_out} --
+  COMMAND ${FMP_HIL_RUN} --timeout 600 --rw ${hil_out} --
           /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_can_test.sh $<TARGET_FILE:hil_can_peer> ${hil_out})
 set_tests_properties(hil_can_two_process PROPERTIES
-  LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # The guest script on its own: boots, brings up vcan0, passes back output and exit status.
 add_test(NAME hil_guest_exit_status
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/guest_selftest.sh ${FMP_HIL_RUN})
 set_tests_properties(hil_guest_exit_status PROPERTIES
-  LABELS hil TIMEOUT 90 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # ---- closed loop: the firmware planner node (planner_node) against the aSLIP plant
 # (hil_plant), two processes on vcan0 in the guest; candump log decoded with the protocol
 # decoder (candump_decode); summaries judged by hil_check.py; plots in out/NAME.png.
-# Budgets on this 2-core machine: ~60 s for 10,000 lockstep steps + ~5 s guest boot.
+# Wall time on this 2-core machine: ~45 s for 10,000 lockstep steps + ~5 s guest boot idle,
+# ~2.3x that with both cores busy. The timeouts only catch a hang: they are ~8x the idle time.
 if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
   set(hil_bin $<TARGET_FILE_DIR:hil_plant>)
   set(hil_models ${PROJECT_SOURCE_DIR}/firmware/models/fmp/models)
@@ -44,13 +45,13 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
   # 10,000 steps, random goals every 20 steps, no faults, margin planner (N = 4): every apex
   # answered, the log holds every frame sent, no fall (asserted once the models are trained).
   add_test(NAME hil_closed_loop_margin
-    COMMAND ${hil_scn} 280 ${hil_bin} ${hil_out} margin_10k
+    COMMAND ${hil_scn} 900 ${hil_bin} ${hil_out} margin_10k
             "--all-answered --max-misses 0 --exact-log --max-falls 0 --models ${hil_models}"
             --node "${node_lockstep} --margin on"
             -- --steps 10000 --seed 1 --goal-every 20)
   # The same scenario (shorter) with the no-margin planner: falls reported beside it.
   add_test(NAME hil_closed_loop_nomargin
-    COMMAND ${hil_scn} 200 ${hil_bin} ${hil_out} nomargin_3k
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} nomargin_3k
             "--all-answered --max-misses 0 --exact-log"
             --node "${node_lockstep} --margin off"
             -- --steps 3000 --seed 1 --goal-every 20)
@@ -61,13 +62,15 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
   # state 25 ms (bus time) after it was due; the check accounts for every injected fault
   # exactly (hil_check.py --exact-faults).
   add_test(NAME hil_faults
-    COMMAND ${hil_scn} 240 ${hil_bin} ${hil_out} faults_3k
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} faults_3k
             "--all-answered --max-misses 0 --exact-faults --exact-log --max-falls 0 --models ${hil_models}"
             --node "${node_lockstep} --margin on --missing-timeout-ms 25"
             -- --steps 3000 --seed 2 --goal-every 20
                --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-frames 3
                --junk-per-step 40 --junk-protocol-pct 5
                --noise-y 0.002 --noise-xd 0.005 --push 500:0.3,1500:-0.3,2500:0.25)
-  set_tests_properties(hil_closed_loop_margin hil_closed_loop_nomargin hil_faults PROPERTIES
-    LABELS hil TIMEOUT 320 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  set_tests_properties(hil_closed_loop_nomargin hil_faults PROPERTIES
+    LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  set_tests_properties(hil_closed_loop_margin PROPERTIES
+    LABELS hil TIMEOUT 960 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
