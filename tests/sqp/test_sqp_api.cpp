@@ -317,3 +317,80 @@ TEST_CASE("SQP with the problem's exact Hessian converges to the optimum, faster
   CHECK(bfgs_r.x.isApprox(exact_r.x, 1e-7));
   CHECK(exact_r.iterations < bfgs_r.iterations);
 }
+
+namespace {
+// min 0.5 |x|^2 - (1, 2, 3).x, whose hessian() hands back I + K with K skew-symmetric: the SQP
+// must work with the symmetric part, I, exactly (the QP rejects an asymmetric Hessian).
+struct SkewHessian {
+  using Scalar = double;
+  static constexpr int NX = 3, NE = 0, NI = 0;
+  void bounds(Eigen::Vector3d& l, Eigen::Vector3d& u) const {
+    l.setConstant(-10);
+    u.setConstant(10);
+  }
+  bool evaluate(const Eigen::Vector3d& x, fmp::NlpEvaluation<double, 3, 0, 0>& e) const {
+    const Eigen::Vector3d c(1, 2, 3);
+    e.f = 0.5 * x.squaredNorm() - c.dot(x);
+    e.grad = x - c;
+    return true;
+  }
+  bool hessian(const Eigen::Vector3d&, const Eigen::Matrix<double, 0, 1>&, const Eigen::Matrix<double, 0, 1>&,
+               Eigen::Matrix3d& H) const {
+    H << 1, 0.4, 0.25, -0.4, 1, 0.1, -0.25, -0.1, 1;
+    return true;
+  }
+};
+
+// min x0^2 + x1^2  s.t.  x0 >= 1, x1 >= 1 (general rows, not bounds), from (0, 0): the first QP
+// needs two active-set changes.
+struct TwoActive {
+  using Scalar = double;
+  static constexpr int NX = 2, NE = 0, NI = 2;
+  void bounds(Eigen::Vector2d& l, Eigen::Vector2d& u) const {
+    l.setConstant(-10);
+    u.setConstant(10);
+  }
+  bool evaluate(const Eigen::Vector2d& x, fmp::NlpEvaluation<double, 2, 0, 2>& e) const {
+    e.f = x.squaredNorm();
+    e.grad = 2 * x;
+    e.cI << x(0) - 1, x(1) - 1;
+    e.JI.setIdentity();
+    return true;
+  }
+};
+}  // namespace
+
+TEST_CASE("the exact Hessian is symmetrised exactly, not only made less asymmetric", "[sqp][hessian]") {
+  using Solver = fmp::SqpSolver<SkewHessian>;
+  static Solver::Workspace ws;
+  Solver::Result r;
+  fmp::SqpSettings<double> s;
+  s.hessian = fmp::SqpHessian::exact;
+  const fmp::Status st = Solver::solve(SkewHessian{}, s, Eigen::Vector3d::Zero(), ws, r);
+  CHECK(st == fmp::Status::solved);
+  CHECK((r.x - Eigen::Vector3d(1, 2, 3)).cwiseAbs().maxCoeff() <= 1e-9);
+  CHECK((ws.B - ws.B.transpose()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((ws.B - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-15);
+  // The helper itself: the symmetric part of a random matrix, exactly symmetric.
+  Eigen::Matrix4d A = Eigen::Matrix4d::Random();
+  const Eigen::Matrix4d want = 0.5 * (A + A.transpose()).eval();
+  fmp::symmetrize(A);
+  CHECK(A == A.transpose());
+  CHECK((A - want).cwiseAbs().maxCoeff() <= 1e-15);
+}
+
+TEST_CASE("a QP that hits its iteration cap ends the SQP at iteration_limit, with the cause, not in elastic mode",
+          "[sqp]") {
+  using Solver = fmp::SqpSolver<TwoActive>;
+  static Solver::Workspace ws;
+  Solver::Result r;
+  fmp::SqpSettings<double> s;
+  s.qp.max_iter = 1;
+  CHECK(Solver::solve(TwoActive{}, s, Eigen::Vector2d::Zero(), ws, r) == fmp::Status::iteration_limit);
+  CHECK(r.qp_status == fmp::Status::iteration_limit);
+  CHECK(r.elastic_iterations == 0);
+  // With the default cap the same problem solves, and no QP failure is reported.
+  CHECK(Solver::solve(TwoActive{}, fmp::SqpSettings<double>{}, Eigen::Vector2d::Zero(), ws, r) == fmp::Status::solved);
+  CHECK(r.qp_status == fmp::Status::solved);
+  CHECK((r.x - Eigen::Vector2d(1, 1)).cwiseAbs().maxCoeff() <= 1e-8);
+}

@@ -32,6 +32,7 @@
 #include <utility>
 
 #include "fmp/clock.hpp"
+#include "fmp/linalg/symmetrize.hpp"
 #include "fmp/qp.hpp"
 #include "fmp/sqp/types.hpp"
 #include "fmp/status.hpp"
@@ -202,7 +203,8 @@ class SqpSolver {
     w.B.setIdentity();
     if (start.has_hessian) {
       if (!start.B.allFinite()) return res.status = Status::bad_input;
-      w.B = Scalar(0.5) * (start.B + start.B.transpose());
+      w.B = start.B;
+      symmetrize(w.B);
       scale_first = false;
     }
     // Exact Hessian: the start's Hessian (for its multipliers, zero on a cold start) comes from
@@ -254,6 +256,8 @@ class SqpSolver {
       bool elastic = false, feasibility_only = false;
       Status qs = solve_qp(w, set, warm_qp);
       warm_qp = true;
+      // Only an inconsistent linearisation goes elastic; any other QP failure ends the solve.
+      if (qs != Status::solved && qs != Status::infeasible) return qp_failure(w, res, qs, it, elastic_its);
       // Multipliers beyond the penalty cap mean the linearisation is (nearly) inconsistent:
       // treat as inconsistent and go elastic.
       if (qs == Status::solved && Scalar(1.5) * qp_max_multiplier(w) > set.penalty_max) qs = Status::infeasible;
@@ -283,12 +287,12 @@ class SqpSolver {
         // (that can remove at most all of it), and nothing can be stationary: the feasibility
         // QP is skipped.
         qs = solve_elastic(w, set, w.eqp_result, nu, true);
-        if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+        if (qs != Status::solved) return qp_failure(w, res, qs, it, elastic_its);
         const typename Workspace::QpE::Result* step = &w.eqp_result;
         if (viol - slack_sum(w.eqp_result) < Scalar(0.1) * viol) {
           // Can the linearised violation be reduced at all?
           qs = solve_elastic(w, set, w.fqp_result, Scalar(1), false);
-          if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+          if (qs != Status::solved) return qp_failure(w, res, qs, it, elastic_its);
           const Scalar best_reduction = viol - slack_sum(w.fqp_result);
           const bool stationary_violation =
               std::sqrt(Scalar(2) * std::max(best_reduction, Scalar(0))) <= set.tol_opt * std::max(Scalar(1), viol) ||
@@ -301,7 +305,7 @@ class SqpSolver {
           while (!ok && nu < set.penalty_max) {
             nu = std::min(nu * Scalar(10), set.penalty_max);
             qs = solve_elastic(w, set, w.eqp_result, nu, true);
-            if (qs != Status::solved) return finish(w, res, Status::numerical_failure, it, elastic_its);
+            if (qs != Status::solved) return qp_failure(w, res, qs, it, elastic_its);
             ok = viol - slack_sum(w.eqp_result) >= Scalar(0.1) * best_reduction;
           }
           if (!ok) {  // penalty at its cap: take the pure feasibility step, merit = violation
@@ -417,7 +421,7 @@ class SqpSolver {
   static bool exact_hessian(const P& prob, Workspace& w) {
     if constexpr (sqp_detail::has_hessian<P>::value) {
       if (!prob.hessian(w.x, w.lE, w.lI, w.B) || !w.B.allFinite()) return false;
-      w.B = Scalar(0.5) * (w.B + w.B.transpose());
+      symmetrize(w.B);
       return true;
     } else {
       static_cast<void>(prob);
@@ -444,7 +448,7 @@ class SqpSolver {
     if constexpr (sqp_detail::has_fused<Problem>::value) {
       if (with_hessian) {
         if (!prob.evaluate_with_hessian(x, lE, lI, e, B) || !B.allFinite() || !finite(e)) return false;
-        B = Scalar(0.5) * (B + B.transpose());
+        symmetrize(B);
         hessian_ready = true;
         return true;
       }
@@ -561,8 +565,15 @@ class SqpSolver {
     if (!(sy > Scalar(0))) return;
     w.B.noalias() -= (w.Bs * w.Bs.transpose()) / sBs;
     w.B.noalias() += (w.y * w.y.transpose()) / sy;
-    w.B = Scalar(0.5) * (w.B + w.B.transpose());
+    symmetrize(w.B);
     if (!w.B.allFinite()) w.B.setIdentity();
+  }
+  // A QP that failed (anything but solved): an iteration cap stays an iteration cap, the rest
+  // is a numerical failure of the SQP; the QP's status is kept in the result.
+  static Status qp_failure(Workspace& w, Result& res, Status qp, int it, int elastic_its) {
+    res.qp_status = qp;
+    return finish(w, res, qp == Status::iteration_limit ? Status::iteration_limit : Status::numerical_failure, it,
+                  elastic_its);
   }
   static Status finish(Workspace& w, Result& res, Status st, int it, int elastic_its) {
     res.status = st;

@@ -141,6 +141,9 @@ struct SqpResult {
   Scalar penalty = Scalar(0);        // final l1 penalty weight
   int iterations = 0;
   int elastic_iterations = 0;
+  // When a QP subproblem failed and ended the solve (status iteration_limit or
+  // numerical_failure), the QP's own status; solved otherwise.
+  Status qp_status = Status::solved;
 };
 
 }  // namespace fmp
