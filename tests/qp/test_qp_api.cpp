@@ -127,14 +127,49 @@ TEST_CASE("QP known solution, update, iteration cap, warm start", "[qp][api]") {
   CHECK(solver.solve(r) == fmp::Status::iteration_limit);
 }
 
-TEST_CASE("QP: unbounded semidefinite problem stops at the cap", "[qp][api]") {
-  fmp::QpSolver<double, 2, 0, 0> solver;
-  fmp::QpProblem<double, 2, 0, 0> p;
-  p.H(0, 0) = 1;
-  p.g << 0, -1;  // x2 -> +inf
-  REQUIRE(solver.setup(p, {}) == fmp::Status::solved);
-  fmp::QpResult<double, 2, 0, 0> r;
-  CHECK(solver.solve(r) == fmp::Status::iteration_limit);
+TEST_CASE("QP: an unbounded semidefinite problem is reported unbounded; a bounded one still solves", "[qp][api]") {
+  {
+    fmp::QpSolver<double, 2, 0, 0> solver;
+    fmp::QpProblem<double, 2, 0, 0> p;
+    p.H(0, 0) = 1;
+    p.g << 0, -1;  // x2 -> +inf
+    REQUIRE(solver.setup(p, {}) == fmp::Status::solved);
+    fmp::QpResult<double, 2, 0, 0> r;
+    CHECK(solver.solve(r) == fmp::Status::unbounded);
+  }
+  {
+    // min x0^2 - x1 - x2  s.t.  x1 + x2 >= -1 (open towards the descent) and x1 - x2 = 0:
+    // unbounded along (0, 1, 1).
+    fmp::QpSolver<double, 3, 1, 1> solver;
+    fmp::QpProblem<double, 3, 1, 1> p;
+    p.H(0, 0) = 2;
+    p.g << 0, -1, -1;
+    p.A_eq << 0, 1, -1;
+    p.b_eq << 0;
+    p.C << 0, 1, 1;
+    p.l << -1;
+    REQUIRE(solver.setup(p, {}) == fmp::Status::solved);
+    fmp::QpResult<double, 3, 1, 1> r;
+    CHECK(solver.solve(r) == fmp::Status::unbounded);
+    // Capped from above, the same problem has the optimum x1 = x2 = 2, f = -4.
+    p.u << 4;
+    REQUIRE(solver.setup(p, {}) == fmp::Status::solved);
+    CHECK(solver.solve(r) == fmp::Status::solved);
+    CHECK(std::abs(r.x(1) - 2) <= 1e-6);
+    CHECK(std::abs(r.x(2) - 2) <= 1e-6);
+  }
+  {
+    // Semidefinite but bounded by the box: min -x1 with x1 <= 5 is solved at x1 = 5.
+    fmp::QpSolver<double, 2, 0, 0> solver;
+    fmp::QpProblem<double, 2, 0, 0> p;
+    p.H(0, 0) = 1;
+    p.g << 0, -1;
+    p.xu << 10, 5;
+    REQUIRE(solver.setup(p, {}) == fmp::Status::solved);
+    fmp::QpResult<double, 2, 0, 0> r;
+    CHECK(solver.solve(r) == fmp::Status::solved);
+    CHECK(std::abs(r.x(1) - 5) <= 1e-6);
+  }
 }
 
 TEST_CASE("QP workspace sizes", "[qp][api]") {

@@ -208,6 +208,10 @@ class QpSolver {
       Scalar sc = Scalar(1);
       for (int i = 0; i < w.n; ++i) sc = std::max(sc, std::max(std::abs(h_row_x(w, i)), std::abs(w.g(i))));
       if (w.rho * dx <= s.opt_tol * sc) break;
+      if (recession_certificate(w)) {
+        st = Status::unbounded;
+        break;
+      }
       if (outer >= s.max_outer) {
         st = Status::iteration_limit;
         break;
@@ -279,6 +283,40 @@ class QpSolver {
     for (int j = 0; j <= i; ++j) hx += w.HLt(i, j) * w.x(j);
     for (int j = i + 1; j < w.n; ++j) hx += w.HLt(j, i) * w.x(j);
     return hx;
+  }
+  // Proof that the QP is unbounded below (semidefinite H only): x is feasible and the last
+  // proximal step d = x - xprox has H d = 0, g'd < 0, and a'd on the open side of every finite
+  // row and bound limit. Then x + t d stays feasible and q(x + t d) = q(x) + t g'd for all
+  // t >= 0. Tolerances are relative to |d|, |g| and the largest diagonal of H.
+  static bool recession_certificate(const Workspace& w) {
+    const Scalar inf = std::numeric_limits<Scalar>::infinity();
+    Scalar dn = Scalar(0), gn = Scalar(0), gd = Scalar(0);
+    for (int i = 0; i < w.n; ++i) {
+      const Scalar di = w.x(i) - w.xprox(i);
+      dn = std::max(dn, std::abs(di));
+      gn = std::max(gn, std::abs(w.g(i)));
+      gd += w.g(i) * di;
+    }
+    const Scalar tol = Scalar(1000) * eps() * dn;
+    if (!(dn > Scalar(0)) || !(gd < -tol * gn)) return false;
+    const Scalar hmax = max_diag(w);  // |H_ij| <= max_k H_kk for a semidefinite H
+    for (int i = 0; i < w.n; ++i) {
+      Scalar hd = Scalar(0);
+      for (int j = 0; j <= i; ++j) hd += w.HLt(i, j) * (w.x(j) - w.xprox(j));
+      for (int j = i + 1; j < w.n; ++j) hd += w.HLt(j, i) * (w.x(j) - w.xprox(j));
+      if (std::abs(hd) > tol * hmax * Scalar(w.n)) return false;
+    }
+    for (int r = 0; r < w.ne + w.ni + w.n; ++r) {
+      const int b = bound_index(w, r);
+      Scalar ad = Scalar(0);
+      if (b >= 0) {
+        ad = w.x(b) - w.xprox(b);
+      } else {
+        for (int j = 0; j < w.n; ++j) ad += w.A(r, j) * (w.x(j) - w.xprox(j));
+      }
+      if ((ad > tol && w.hi(r) != inf) || (ad < -tol && w.lo(r) != -inf)) return false;
+    }
+    return true;
   }
   static void set_g0(Workspace& w) {
     for (int i = 0; i < w.n; ++i) w.g0(i) = w.g(i) - w.rho * w.xprox(i);
