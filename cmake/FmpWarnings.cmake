@@ -1,7 +1,7 @@
 # fmp_warnings(target): the project's warning set, applied to every target it owns.
 function(fmp_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                         -Wno-sign-conversion)
+                         -Wno-sign-conversion -Werror=unused-result)
 endfunction()
 
 # fmp_add_subdirectories(): add every immediate subdirectory that has a CMakeLists.txt,

@@ -244,8 +244,8 @@ IpoptPlan solve_n(const PlannerSettings<double>& settings, double y0, double xd0
     in << sn(0), sn(1), alpha, dL;
     typename Mlp<double, models::ReturnMapModel>::Output p;
     typename Mlp<double, models::FailureMarginModel>::Output m;
-    nlp.P.evaluate(in, p);
-    nlp.M.evaluate(in, m);
+    if (nlp.P.evaluate(in, p) != Status::solved) p(0) = std::numeric_limits<double>::quiet_NaN();
+    if (nlp.M.evaluate(in, m) != Status::solved) m(0) = std::numeric_limits<double>::quiet_NaN();
     r.margins.push_back(m(0));
     r.min_margin = std::min(r.min_margin, m(0));
     const double drop = sn(0) - std::cos(alpha);

@@ -21,10 +21,11 @@ PlanRecord plan_n(const PlannerSettings<Scalar>& settings, double y0, double xd0
     return to_record(out);
   }
   const typename FootstepPlanner<Scalar, N>::Vec2 s0{Scalar(y0), Scalar(xd0)}, g{Scalar(yg), Scalar(xdg)};
+  // The status is also in out.status, which to_record reports.
   if (warm)
-    planner->replan(s0, g, out, SteadyClock{});
+    static_cast<void>(planner->replan(s0, g, out, SteadyClock{}));
   else
-    planner->plan(s0, g, out, SteadyClock{});
+    static_cast<void>(planner->plan(s0, g, out, SteadyClock{}));
   return to_record(out);
 }
 }  // namespace

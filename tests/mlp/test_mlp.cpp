@@ -103,15 +103,15 @@ void check_fd(const JacNet& jac_net, const FdNet& fd_net, double rel_step, doubl
     typename JacNet::Jacobian J;
     REQUIRE(jac_net.evaluate(x, y, J) == fmp::Status::solved);
     typename FdNet::Output yf, yp, ym;
-    fd_net.evaluate(xf, yf);
+    REQUIRE(fd_net.evaluate(xf, yf) == fmp::Status::solved);
     const double jmax = std::max(1.0, static_cast<double>(J.cwiseAbs().maxCoeff()));
     for (int j = 0; j < Model::inputs; ++j) {
       const F h = static_cast<F>(rel_step * Model::in_scale[j]);
       typename FdNet::Input xp = xf, xm = xf;
       xp(j) += h;
       xm(j) -= h;
-      fd_net.evaluate(xp, yp);
-      fd_net.evaluate(xm, ym);
+      REQUIRE(fd_net.evaluate(xp, yp) == fmp::Status::solved);
+      REQUIRE(fd_net.evaluate(xm, ym) == fmp::Status::solved);
       for (int k = 0; k < Model::outputs; ++k) {
         const double fd = static_cast<double>((yp(k) - ym(k)) / (xp(j) - xm(j)));
         const double Jkj = static_cast<double>(J(k, j));
@@ -227,11 +227,11 @@ TEMPLATE_TEST_CASE("Activations: closed forms, ReLU kink, saturation", "[mlp]", 
   CHECK(y(0) == S(0));
   CHECK(J(0, 0) == S(0));  // documented: f'(0) = 0
   x(0) = S(2);
-  relu.evaluate(x, y, J);
+  REQUIRE(relu.evaluate(x, y, J) == fmp::Status::solved);
   CHECK(y(0) == S(2));
   CHECK(J(0, 0) == S(1));
   x(0) = S(-2);
-  relu.evaluate(x, y, J);
+  REQUIRE(relu.evaluate(x, y, J) == fmp::Status::solved);
   CHECK(y(0) == S(0));
   CHECK(J(0, 0) == S(0));
 
@@ -242,14 +242,14 @@ TEMPLATE_TEST_CASE("Activations: closed forms, ReLU kink, saturation", "[mlp]", 
     INFO("z = " << z);
     x(0) = static_cast<S>(z);
     const double zs = static_cast<double>(x(0));
-    tanh_net.evaluate(x, y, J);
+    REQUIRE(tanh_net.evaluate(x, y, J) == fmp::Status::solved);
     CHECK(std::abs(static_cast<double>(y(0)) - std::tanh(zs)) <= t);
     CHECK(std::abs(static_cast<double>(J(0, 0)) - (1 - std::tanh(zs) * std::tanh(zs))) <= t);
     const double sig = 1 / (1 + std::exp(-zs));
-    softplus.evaluate(x, y, J);
+    REQUIRE(softplus.evaluate(x, y, J) == fmp::Status::solved);
     CHECK(std::abs(static_cast<double>(y(0)) - std::log1p(std::exp(zs))) <= t);
     CHECK(std::abs(static_cast<double>(J(0, 0)) - sig) <= t);
-    silu.evaluate(x, y, J);
+    REQUIRE(silu.evaluate(x, y, J) == fmp::Status::solved);
     CHECK(std::abs(static_cast<double>(y(0)) - zs * sig) <= t);
     CHECK(std::abs(static_cast<double>(J(0, 0)) - (sig + zs * sig * (1 - sig))) <= t);
   }
@@ -321,8 +321,8 @@ void check_hessian(const Net& net, double rel_step, double tolerance) {
       xp(j) += h;
       xm(j) -= h;
       typename Net::Jacobian Jp, Jm;
-      net.evaluate(xp, y_ref, Jp);
-      net.evaluate(xm, y_ref, Jm);
+      REQUIRE(net.evaluate(xp, y_ref, Jp) == fmp::Status::solved);
+      REQUIRE(net.evaluate(xm, y_ref, Jm) == fmp::Status::solved);
       const auto gp = (w.transpose() * Jp).eval(), gm = (w.transpose() * Jm).eval();
       for (int c = 0; c < Model::inputs; ++c) {
         const double fd = static_cast<double>((gp(c) - gm(c)) / (xp(j) - xm(j)));

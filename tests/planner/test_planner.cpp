@@ -33,8 +33,8 @@ void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, cons
     in << p.states(0, n), p.states(1, n), p.actions(0, n), p.actions(1, n);
     typename Mlp<Scalar, models::ReturnMapModel>::Output y;
     typename Mlp<Scalar, models::FailureMarginModel>::Output m;
-    P.evaluate(in, y);
-    M.evaluate(in, m);
+    REQUIRE(P.evaluate(in, y) == Status::solved);
+    REQUIRE(M.evaluate(in, m) == Status::solved);
     CHECK(std::fabs(y(1) - p.states(0, n + 1)) <= tol);
     CHECK(std::fabs(y(2) - p.states(1, n + 1)) <= tol);
     CHECK(p.apex_x(n + 1) - p.apex_x(n) == Approx(y(0)).margin(tol));

@@ -54,12 +54,13 @@ long allocations_during_solves() {
   g_counting = true;
   for (bool margin : {true, false}) {
     s.margin_constraints = margin;
-    planner.setup(s);
+    REQUIRE(planner.setup(s) == fmp::Status::solved);
+    // Whatever the verdicts, no path may allocate: the statuses are not what this test checks.
     for (int k = 0; k < 8; ++k) {
-      planner.plan(V(S(1.0) + S(0.02) * S(k), S(-0.4) + S(0.1) * S(k)), V(S(1.05), S(0.5)), p);
-      planner.replan(p.states.col(1), V(S(1.05), S(0.5)), p);
+      static_cast<void>(planner.plan(V(S(1.0) + S(0.02) * S(k), S(-0.4) + S(0.1) * S(k)), V(S(1.05), S(0.5)), p));
+      static_cast<void>(planner.replan(p.states.col(1), V(S(1.05), S(0.5)), p));
     }
-    planner.plan(V(S(0.82), S(0)), V(S(1.05), S(0)), p);  // infeasible: the elastic path
+    static_cast<void>(planner.plan(V(S(0.82), S(0)), V(S(1.05), S(0)), p));  // the elastic path
   }
   g_counting = false;
   return g_allocations.load();

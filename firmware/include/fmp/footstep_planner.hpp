@@ -153,7 +153,7 @@ struct FootstepNlp {
   Mlp<S, MModel> M;
   Vec2 s0 = Vec2::Zero(), goal = Vec2::Zero();
   bool margin_on = true;
-  S epsilon = S(0.03);
+  S epsilon = S(0.01);  // PlannerSettings::epsilon's default; setup() sets it
   PlannerObjective objective = PlannerObjective::state;
   S hessian_floor = S(1e-3);  // smallest curvature the exact-Hessian model keeps (scaled units)
 
@@ -613,8 +613,9 @@ class FootstepPlanner {
         }
       }
     }
+    // A plan whose nets cannot be evaluated at the solution is no plan.
+    if (!fill(result_, out) && st == Status::solved) st = Status::numerical_failure;
     has_previous_ = st == Status::solved;
-    fill(result_, out);
     out.status = st;
     out.solve_us = clock.now_us() - t0;
     return st;
@@ -660,13 +661,15 @@ class FootstepPlanner {
     }
     result_.max_violation = viol;
     has_previous_ = false;
-    fill(result_, out);
+    static_cast<void>(fill(result_, out));  // infeasible either way; NaN marks what failed
     out.status = Status::infeasible;
     out.solve_us = clock.now_us() - t0;
     return Status::infeasible;
   }
 
-  void fill(const typename Solver::Result& res, PlanType& out) const {
+  // The plan at res.x. Returns false if a net could not be evaluated at a step (its margin
+  // and apex positions are then NaN).
+  [[nodiscard]] bool fill(const typename Solver::Result& res, PlanType& out) const {
     struct Unscaled {
       typename Nlp::Vec x;
     } r{Nlp::from_scaled(res.x)};
@@ -674,6 +677,8 @@ class FootstepPlanner {
     out.max_violation = res.max_violation;
     out.objective = res.f;
     out.min_margin = std::numeric_limits<Scalar>::infinity();
+    const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN();
+    bool ok = true;
     typename Mlp<Scalar, PModel>::Input in;
     typename Mlp<Scalar, PModel>::Output p;
     typename Mlp<Scalar, MModel>::Output m;
@@ -687,9 +692,10 @@ class FootstepPlanner {
       out.actions.col(n) << alpha, dL;
       in << sn(0), sn(1), alpha, dL;
       if (cached) p(0) = last.dx(n);
-      else nlp_.P.evaluate(in, p);
+      else if (nlp_.P.evaluate(in, p) != Status::solved) p(0) = nan;
       if (cached && nlp_.margin_on) m(0) = last.margin(n);
-      else nlp_.M.evaluate(in, m);
+      else if (nlp_.M.evaluate(in, m) != Status::solved) m(0) = nan;
+      ok = ok && std::isfinite(p(0)) && std::isfinite(m(0));
       out.margins(n) = m(0);
       if (m(0) < out.min_margin) out.min_margin = m(0);
       const Scalar drop = sn(0) - std::cos(alpha);
@@ -698,6 +704,8 @@ class FootstepPlanner {
       out.apex_x(n + 1) = out.apex_x(n) + p(0);
     }
     out.states.col(N) = nlp_.state(r.x, N);
+    if (!ok) out.min_margin = nan;
+    return ok;
   }
 
   PlannerSettings<Scalar> settings_{};

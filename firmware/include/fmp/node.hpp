@@ -231,9 +231,9 @@ class PlannerNode {
     if (ss != Status::solved) return ss;
     eps_ = cfg.fallback_epsilon < Scalar(-0.5) ? cfg.planner.epsilon : cfg.fallback_epsilon;
     const can::E2EConfig apex_e2e{cfg.max_delta_counter, cfg.state_timeout_us, cfg.state_max_age_us};
-    apex_e2e_ = can::E2EChecker{apex_e2e};
-    goal_e2e_ = can::E2EChecker{can::E2EConfig{cfg.max_delta_counter, cfg.goal_timeout_us, 0}};
-    plant_hb_e2e_ = can::E2EChecker{can::E2EConfig{cfg.max_delta_counter, 0, 0}};
+    rx_apex_ = can::RxChannel<can::ApexState>{apex_e2e};
+    rx_goal_ = can::RxChannel<can::GoalCommand>{can::E2EConfig{cfg.max_delta_counter, cfg.goal_timeout_us, 0}};
+    rx_plant_hb_ = can::RxChannel<can::PlantHeartbeat>{can::E2EConfig{cfg.max_delta_counter, 0, 0}};
     counters_ = NodeCounters{};
     outbox_.clear();
     has_goal_ = goal_changed_ = has_plan_ = has_last_ = false;
@@ -257,14 +257,16 @@ class PlannerNode {
     if (!started_) start(now);
     switch (f.id) {
       case can::kApexStateId: {
-        can::ApexState m{};
-        if (!receive(f, m, apex_e2e_, counters_.apex, rx_time_us, now)) return;
-        if (last_e2e_ == can::E2EStatus::stale) {
+        const can::RxResult r = rx_apex_.on_frame(f, rx_time_us, now);
+        count(counters_.apex, r);
+        if (r.decode != can::DecodeStatus::ok) return;
+        const can::ApexState& m = rx_apex_.last_decoded();
+        if (r.e2e == can::E2EStatus::stale) {
           if (m.mode == can::ApexMode::stopped) { ++counters_.stopped; return; }
           on_apex(m, rx_time_us, clock, FallbackReason::stale_state);
           return;
         }
-        if (!can::usable(last_e2e_)) return;
+        if (!r.usable()) return;
         if (m.mode == can::ApexMode::stopped) {
           ++counters_.stopped;
           return;
@@ -273,22 +275,21 @@ class PlannerNode {
         return;
       }
       case can::kGoalCommandId: {
-        can::GoalCommand g{};
-        if (!receive(f, g, goal_e2e_, counters_.goal, rx_time_us, now) || !can::usable(last_e2e_)) return;
+        const can::RxResult r = rx_goal_.on_frame(f, rx_time_us, now);
+        count(counters_.goal, r);
+        if (!r.usable()) return;
+        const can::GoalCommand& g = rx_goal_.latest();
         const Vec2 goal(Scalar(g.y_goal), Scalar(g.xd_goal));
         if (!has_goal_ || g.goal_id != goal_id_ || (goal - goal_).cwiseAbs().maxCoeff() > Scalar(1e-6))
           goal_changed_ = true;
         goal_ = goal;
         goal_id_ = g.goal_id;
-        goal_time_us_ = rx_time_us;
         has_goal_ = true;
         return;
       }
-      case can::kPlantHeartbeatId: {
-        can::PlantHeartbeat h{};
-        receive(f, h, plant_hb_e2e_, counters_.plant_heartbeat, rx_time_us, now);
+      case can::kPlantHeartbeatId:
+        count(counters_.plant_heartbeat, rx_plant_hb_.on_frame(f, rx_time_us, now));
         return;
-      }
       case can::kPlannedActionId:
       case can::kPlannerStatusId:
       case can::kPlannerHeartbeatId: ++counters_.unexpected; return;
@@ -378,20 +379,14 @@ class PlannerNode {
     last_heartbeat_us_ = now - (cfg_.heartbeat_period_us > 0 ? cfg_.heartbeat_period_us : 0);
   }
 
-  // Decode + E2E with counting. Returns true if the frame decoded (see last_e2e_).
-  template <class Msg>
-  bool receive(const can::Frame& f, Msg& m, can::E2EChecker& e2e, RxCounters& c,
-               std::uint64_t rx_time_us, std::uint64_t now) {
-    std::uint8_t counter = 0;
-    const can::DecodeStatus d = can::decode(f, m, counter);
-    if (d != can::DecodeStatus::ok) {
-      ++c.decode[static_cast<unsigned>(d)];
-      return false;
+  // The node's per-message counters from one receive verdict.
+  static void count(RxCounters& c, const can::RxResult& r) {
+    if (r.decode != can::DecodeStatus::ok) {
+      ++c.decode[static_cast<unsigned>(r.decode)];
+      return;
     }
-    last_e2e_ = e2e.check(counter, rx_time_us, now);
-    ++c.e2e[static_cast<unsigned>(last_e2e_)];
-    if (can::usable(last_e2e_)) ++c.accepted;
-    return true;
+    ++c.e2e[static_cast<unsigned>(r.e2e)];
+    if (r.usable()) ++c.accepted;
   }
 
   void send(const can::Frame& f) {
@@ -413,7 +408,7 @@ class PlannerNode {
     predicted_ = 0;
     FallbackReason reason = forced;
     if (reason == FallbackReason::none) {
-      if (!has_goal_ || (cfg_.goal_timeout_us > 0 && goal_e2e_.timed_out(now)))
+      if (!has_goal_ || (cfg_.goal_timeout_us > 0 && rx_goal_.e2e().timed_out(now)))
         reason = FallbackReason::missing_goal;
       else if (!s.allFinite() || !Box::contains_state(s(0), s(1)))
         reason = FallbackReason::bad_state;
@@ -543,15 +538,16 @@ class PlannerNode {
   Outbox outbox_{};
   NodeCounters counters_{};
   Decision decision_{};
-  can::E2EChecker apex_e2e_{}, goal_e2e_{}, plant_hb_e2e_{};
-  can::E2EStatus last_e2e_ = can::E2EStatus::initial;
+  can::RxChannel<can::ApexState> rx_apex_{};
+  can::RxChannel<can::GoalCommand> rx_goal_{};
+  can::RxChannel<can::PlantHeartbeat> rx_plant_hb_{};
   can::TxChannel<can::PlannedAction> tx_action_{};
   can::TxChannel<can::PlannerStatus> tx_status_{};
   can::TxChannel<can::PlannerHeartbeat> tx_hb_{};
   can::NodeState state_ = can::NodeState::booting;
-  Scalar eps_ = Scalar(0.03);
+  Scalar eps_ = PlannerSettings<Scalar>{}.epsilon;  // setup() sets it
   Vec2 goal_ = Vec2::Zero(), last_state_ = Vec2::Zero(), last_action_ = Vec2::Zero();
-  std::uint64_t goal_time_us_ = 0, start_us_ = 0, last_heartbeat_us_ = 0;
+  std::uint64_t start_us_ = 0, last_heartbeat_us_ = 0;
   std::uint64_t expected_apex_us_ = 0;  // reception (or, when predicted, expected) time of the last apex
   std::uint64_t apex_period_us_ = 0;    // 0: not measured yet
   std::uint16_t goal_id_ = 0, plan_seq_ = 0, last_seq_ = 0;

@@ -5,7 +5,8 @@
 
 namespace fmp {
 
-enum class Status : std::uint8_t {
+// [[nodiscard]]: a status is never dropped; the build turns a discarded one into an error.
+enum class [[nodiscard]] Status : std::uint8_t {
   solved = 0,             // converged to the requested tolerances
   infeasible = 1,         // proven or declared infeasible (least-violation point returned)
   unbounded = 2,          // objective unbounded below on the feasible set (QP only)

@@ -39,6 +39,7 @@ class RxChannel {
       ++decode_errors_[static_cast<unsigned>(r.decode)];
       return r;
     }
+    decoded_ = m;
     r.e2e = e2e_.check(counter, rx_time_us, now_us);
     if (fmp::can::usable(r.e2e)) {
       latest_ = m;
@@ -53,12 +54,14 @@ class RxChannel {
 
   constexpr bool has_value() const noexcept { return has_value_; }
   constexpr const Msg& latest() const noexcept { return latest_; }
+  // The last frame that decoded (CRC and ranges good), whatever its E2E verdict: a receiver
+  // that still wants a stale value's content reads it here.
+  constexpr const Msg& last_decoded() const noexcept { return decoded_; }
   constexpr std::uint64_t latest_time_us() const noexcept { return latest_time_us_; }
   // A usable value exists and the last in-sequence frame is within the E2E timeout.
   constexpr bool fresh(std::uint64_t now_us) const noexcept {
     return has_value_ && !e2e_.timed_out(now_us);
   }
-  constexpr void invalidate() noexcept { has_value_ = false; }
 
   constexpr std::uint32_t accepted() const noexcept { return accepted_; }
   constexpr std::uint32_t decode_errors(DecodeStatus s) const noexcept {
@@ -75,7 +78,7 @@ class RxChannel {
 
  private:
   E2EChecker e2e_{};
-  Msg latest_{};
+  Msg latest_{}, decoded_{};
   std::uint64_t latest_time_us_ = 0;
   bool has_value_ = false;
   std::uint32_t accepted_ = 0;
@@ -88,7 +91,6 @@ class TxChannel {
  public:
   // The frame for the next transmission of `m` (advances the counter: call once per send).
   constexpr Frame make(const Msg& m) noexcept { return encode(m, counter_.next()); }
-  constexpr std::uint8_t next_counter() const noexcept { return counter_.value; }
 
  private:
   TxCounter counter_{};

@@ -151,7 +151,6 @@ class E2EChecker {
   }
 
   constexpr bool synchronised() const noexcept { return have_last_; }
-  constexpr std::uint8_t last_counter() const noexcept { return last_counter_; }
   constexpr std::uint64_t last_time_us() const noexcept { return last_time_us_; }
   // How many frames got each status (index = E2EStatus value), and frames inferred lost.
   constexpr std::uint32_t count(E2EStatus s) const noexcept {

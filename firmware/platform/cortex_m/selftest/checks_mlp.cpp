@@ -80,8 +80,8 @@ void check_jacobian_double(Checker& c) {
       xp(j) += h;
       xm(j) -= h;
       Net::Output yp, ym;
-      net.evaluate(xp, yp);
-      net.evaluate(xm, ym);
+      c.status(net.evaluate(xp, yp), Status::solved, "evaluate at x + h");
+      c.status(net.evaluate(xm, ym), Status::solved, "evaluate at x - h");
       const Net::Output fd = (yp - ym) / (2 * h);
       c.near((fd - J.col(j)).lpNorm<Eigen::Infinity>(), 0.0, 1e-7, "J vs central differences");
     }
@@ -97,7 +97,7 @@ void check_float_vs_double(Checker& c) {
     SelftestNet<double>::Network::Output yd;
     SelftestNet<double>::Network::Jacobian Jd;
     c.status(netf.evaluate(test_input<float>(k), yf, Jf), Status::solved, "float evaluate");
-    netd.evaluate(test_input<double>(k), yd, Jd);
+    c.status(netd.evaluate(test_input<double>(k), yd, Jd), Status::solved, "double evaluate");
     c.near((yf.cast<double>() - yd).lpNorm<Eigen::Infinity>(), 0.0, 1e-4, "float y vs double");
     c.near((Jf.cast<double>() - Jd).lpNorm<Eigen::Infinity>(), 0.0, 1e-4, "float J vs double");
     // The Hessian pass, all four directions and the last two only: in float these run the

@@ -95,7 +95,10 @@ void measure_planner(Meter& m, FootstepPlanner<T, N>& planner, int tasks = 1,
                      std::uint64_t target = 0) {
   using Planner = FootstepPlanner<T, N>;
   PlannerSettings<T> settings;
-  planner.setup(settings);
+  if (planner.setup(settings) != Status::solved) {
+    m.fail("planner setup refused the default settings");
+    return;
+  }
   for (int k = 0; k < tasks && k < kPlannerTaskCount; ++k) {
     const PlannerTask& task = kPlannerTasks[k];
     Plan<T, N> plan;
@@ -166,7 +169,10 @@ void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks,
   static std::uint64_t cold_solved[kMaxRandomTasks], cold_unsolved[kMaxRandomTasks], warm[kMaxRandomTasks];
   int ns = 0, nu = 0, nw = 0;
   PlannerSettings<T> settings;
-  planner.setup(settings);
+  if (planner.setup(settings) != Status::solved) {
+    m.fail("planner setup refused the default settings");
+    return;
+  }
   std::uint64_t rng = 0x5EED0007ull;
   for (int k = 0; k < tasks && k < kMaxRandomTasks; ++k) {
     double v[4];

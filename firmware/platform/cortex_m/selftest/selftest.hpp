@@ -7,7 +7,7 @@
 //                   c.near(...), c.status(...); add {"area.name", my_check} to kChecks in
 //                   selftest_main.cpp (declare it in checks.hpp).
 // Adding a measurement: write `void my_measure(fmp::selftest::Meter& m)`; do the setup,
-//                   then `m.measure("label", [&] { solver.solve(result); });` for the part to
+//                   then `m.measure("label", [&] { st = solver.solve(result); });` for the part to
 //                   count (more than one measure() per function is fine; pass the result to
 //                   fmp::selftest::keep() so the work cannot be optimised away); add
 //                   {"area.name", my_measure} to kMeasurements.
@@ -136,6 +136,13 @@ class Meter {
   }
   bool icount() const noexcept { return config_.icount; }
   const char* name() const noexcept { return name_; }
+  // A measurement that could not run (e.g. its setup was refused): a failure, with a line.
+  void fail(const char* what) noexcept {
+    ++failures_;
+    cortex_m::Line line;
+    line << "  measure " << name_ << ": FAILED: " << what;
+    line.flush();
+  }
 
   // 25 MHz SysTick = 40 ns per tick; 2^shift ns per instruction.
   static std::uint64_t ticks_to_instructions(std::uint64_t ticks, int shift) noexcept {
