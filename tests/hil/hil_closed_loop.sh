@@ -30,7 +30,7 @@ rm -f "$P".csv "$P".json "$P".node.json "$P".node.txt "$P".plant.txt "$P".candum
 # -d: candump reports the frames its own socket dropped (DROPCOUNT lines, counted by
 # candump_decode), so the log can be checked exactly; -r 64 MiB and a log on the local tmpfs
 # (copied out afterwards) let it keep up with a lockstep run, which is paced by the node only.
-LOG=$(mktemp /tmp/fmp-candump.XXXXXX)
+LOG=$(mktemp /dev/shm/fmp-candump.XXXXXX 2> /dev/null || mktemp /tmp/fmp-candump.XXXXXX 2> /dev/null) || LOG=$P.candump.tmp
 candump -L -d -r 67108864 "$IF" > "$LOG" 2> "$P.candump.err" &
 DUMP=$!
 # shellcheck disable=SC2086
@@ -60,8 +60,8 @@ NRC=$?
 # An end marker (foreign identifier 0x7FF): once candump has logged it, it has logged or
 # reported dropped every frame before it, however far behind it ran.
 cansend "$IF" "$END_MARK"
-i=0
-until grep -q "$END_MARK" "$LOG" 2> /dev/null || [ $i -ge 600 ]; do sleep 0.1; i=$((i + 1)); done
+give_up=$(( $(date +%s) + 60 ))
+until grep -q "$END_MARK" "$LOG" 2> /dev/null || [ "$(date +%s)" -ge $give_up ]; do sleep 0.1; done
 kill $DUMP 2> /dev/null
 wait $DUMP 2> /dev/null
 cp "$LOG" "$P.candump.log"
