@@ -28,7 +28,7 @@ void BM_mlp_hessian(benchmark::State& state) {
   Eigen::Matrix<S, Model::inputs, Model::inputs> H;
   int i = 0;
   for (auto _ : state) {
-    net.evaluate(x[i], y, J, w, H);
+    benchmark::DoNotOptimize(net.evaluate(x[i], y, J, w, H));
     benchmark::DoNotOptimize(H.data());
     benchmark::DoNotOptimize(J.data());
     benchmark::ClobberMemory();
@@ -48,10 +48,10 @@ void BM_mlp(benchmark::State& state) {
   int i = 0;
   for (auto _ : state) {
     if constexpr (WithJacobian) {
-      net.evaluate(x[i], y, J);
+      benchmark::DoNotOptimize(net.evaluate(x[i], y, J));
       benchmark::DoNotOptimize(J.data());
     } else {
-      net.evaluate(x[i], y);
+      benchmark::DoNotOptimize(net.evaluate(x[i], y));
     }
     benchmark::DoNotOptimize(y.data());
     benchmark::ClobberMemory();

@@ -57,7 +57,7 @@ void BM_PlannerQp(benchmark::State& state) {
   const auto p = planner_qp<S>(1234);
   typename Planner<S>::Result r;
   for (auto _ : state) {
-    solver.setup(p, {});
+    benchmark::DoNotOptimize(solver.setup(p, {}));
     benchmark::DoNotOptimize(solver.solve(r));
   }
   state.counters["iterations"] = r.iterations;
@@ -69,10 +69,12 @@ void BM_PlannerQpWarm(benchmark::State& state) {
   static Planner<S> solver;
   const auto p = planner_qp<S>(1234);
   typename Planner<S>::Result r0, r;
-  solver.setup(p, {});
-  solver.solve(r0);
+  if (solver.setup(p, {}) != fmp::Status::solved || solver.solve(r0) != fmp::Status::solved) {
+    state.SkipWithError("the cold solve failed");
+    return;
+  }
   for (auto _ : state) {
-    solver.setup(p, {});
+    benchmark::DoNotOptimize(solver.setup(p, {}));
     benchmark::DoNotOptimize(solver.solve(r, r0.active));
   }
   state.counters["iterations"] = r.iterations;
