@@ -1,69 +1,98 @@
-// Hock-Schittkowski problems of ../shared/testdata/nlp/hock-schittkowski.md, transcribed from
-// that text. Derivatives by forward-mode automatic differentiation (Eigen AutoDiffScalar with
-// fixed-size derivative vectors: no allocation), so only f, h, g are written by hand.
+// Hock-Schittkowski problems (W. Hock, K. Schittkowski, Test Examples for Nonlinear Programming
+// Codes, 1981; K. Schittkowski, More Test Examples for Nonlinear Programming Codes, 1987): the
+// problem data and the published optima f*. Derivatives by second-order forward-mode
+// automatic differentiation (hs_dual.hpp), so only f, h, g are written by hand; each
+// transcription is checked against Ipopt's solution in tests/eval/test_hs_ipopt.cpp.
 #pragma once
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 #include <array>
 #include <cmath>
 #include <limits>
 
+#include "fmp/linalg/symmetric_eigen.hpp"
 #include "fmp/sqp.hpp"
-
-// GCC 12 reports a false -Wuninitialized on the AutoDiff arrays below at -O2 (every element
-// is assigned before use); silenced for this test-only header.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+#include "hs_dual.hpp"
 
 namespace hs {
 
-// a*a for an AutoDiffScalar of any derivative expression, evaluated to a plain one.
-template <class A>
-Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<typename A::DerType>::type::PlainObject> sq(const A& a) {
-  using Plain = Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<typename A::DerType>::type::PlainObject>;
-  const Plain v(a);
-  return Plain(v * v);
-}
+// Def: static constexpr n, me, mi; x0[], fstar, name; f<S>(x), eq<S>(x, h), in<S>(x, g),
+// bounds<S>(xl, xu). Inequalities are g(x) >= 0, the Hock-Schittkowski sign.
+template <class Def, typename S>
+struct Values {
+  using D = Dual2<S, Def::n>;
+  D f;
+  std::array<D, Def::me + 1> h;
+  std::array<D, Def::mi + 1> g;
+  explicit Values(const Eigen::Matrix<S, Def::n, 1>& x) {
+    std::array<D, Def::n> a;
+    for (int i = 0; i < Def::n; ++i) a[i] = D::variable(x(i), i);
+    f = Def::template f<S>(a.data());
+    Def::template eq<S>(a.data(), h.data());
+    Def::template in<S>(a.data(), g.data());
+  }
+};
 
-// Def: static constexpr n, me, mi; x0[], fstar; f<S>(x), eq<S>(x, h), in<S>(x, g), bounds.
 template <typename S, class Def>
 struct Nlp {
   using Scalar = S;
   static constexpr int NX = Def::n, NE = Def::me, NI = Def::mi;
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<S, NX, 1>>;
-  void bounds(Eigen::Matrix<S, NX, 1>& xl, Eigen::Matrix<S, NX, 1>& xu) const {
+  using Vec = Eigen::Matrix<S, NX, 1>;
+  void bounds(Vec& xl, Vec& xu) const {
     xl.setConstant(-std::numeric_limits<S>::infinity());
     xu.setConstant(std::numeric_limits<S>::infinity());
     Def::template bounds<S>(xl, xu);
   }
-  bool evaluate(const Eigen::Matrix<S, NX, 1>& x, fmp::NlpEvaluation<S, NX, NE, NI>& e) const {
-    std::array<AD, NX> a;
-    for (int i = 0; i < NX; ++i) a[i] = AD(x(i), NX, i);
-    const AD f = Def::template f<S>(a.data());
-    e.f = f.value();
-    e.grad = f.derivatives();
-    std::array<AD, NE + 1> h;
-    std::array<AD, NI + 1> g;
-    for (auto& v : h) v = AD(S(0), NX, 0);
-    for (auto& v : g) v = AD(S(0), NX, 0);
-    Def::template eq<S>(a.data(), h.data());
-    Def::template in<S>(a.data(), g.data());
+  bool evaluate(const Vec& x, fmp::NlpEvaluation<S, NX, NE, NI>& e) const {
+    const Values<Def, S> v(x);
+    e.f = v.f.v;
+    e.grad = v.f.g;
     for (int i = 0; i < NE; ++i) {
-      e.cE(i) = h[i].value();
-      for (int j = 0; j < NX; ++j) e.JE(i, j) = h[i].derivatives()(j);
+      e.cE(i) = v.h[i].v;
+      for (int j = 0; j < NX; ++j) e.JE(i, j) = v.h[i].g(j);
     }
     for (int i = 0; i < NI; ++i) {
-      e.cI(i) = g[i].value();
-      for (int j = 0; j < NX; ++j) e.JI(i, j) = g[i].derivatives()(j);
+      e.cI(i) = v.g[i].v;
+      for (int j = 0; j < NX; ++j) e.JI(i, j) = v.g[i].g(j);
     }
     return true;
   }
-  static Eigen::Matrix<S, NX, 1> x0() {
-    Eigen::Matrix<S, NX, 1> v;
+  // The Lagrangian's exact Hessian, its eigenvalues raised to a floor (the SQP's model must be
+  // positive definite): negative curvature becomes the floor, not its mirror image.
+  bool hessian(const Vec& x, const Eigen::Matrix<S, NE, 1>& lE, const Eigen::Matrix<S, NI, 1>& lI,
+               Eigen::Matrix<S, NX, NX>& H) const {
+    H = lagrangian_hessian(x, lE, lI);
+    if (!H.allFinite()) return false;
+    Vec d;
+    Eigen::Matrix<S, NX, NX> V;
+    static_cast<void>(fmp::symmetric_eigen<S, NX>(H, d, V));
+    const S floor = std::sqrt(std::numeric_limits<S>::epsilon()) * std::max(S(1), d.cwiseAbs().maxCoeff());
+    H = V * d.cwiseMax(floor).asDiagonal() * V.transpose();
+    return true;
+  }
+  static Eigen::Matrix<S, NX, NX> lagrangian_hessian(const Vec& x, const Eigen::Matrix<S, NE, 1>& lE,
+                                                     const Eigen::Matrix<S, NI, 1>& lI) {
+    const Values<Def, S> v(x);
+    Eigen::Matrix<S, NX, NX> H = v.f.h;
+    for (int i = 0; i < NE; ++i) H -= lE(i) * v.h[i].h;
+    for (int i = 0; i < NI; ++i) H -= lI(i) * v.g[i].h;
+    return S(0.5) * (H + H.transpose()).eval();
+  }
+  static Vec x0() {
+    Vec v;
     for (int i = 0; i < NX; ++i) v(i) = S(Def::x0[i]);
     return v;
+  }
+};
+
+// SQP with BFGS only: the same problem without hessian().
+template <typename S, class Def>
+struct NlpBfgs {
+  using Scalar = S;
+  static constexpr int NX = Def::n, NE = Def::me, NI = Def::mi;
+  Nlp<S, Def> base;
+  void bounds(Eigen::Matrix<S, NX, 1>& xl, Eigen::Matrix<S, NX, 1>& xu) const { base.bounds(xl, xu); }
+  bool evaluate(const Eigen::Matrix<S, NX, 1>& x, fmp::NlpEvaluation<S, NX, NE, NI>& e) const {
+    return base.evaluate(x, e);
   }
 };
 
@@ -224,5 +253,6 @@ struct HS111 : NoIneq {
     h[2] = exp(x[2]) + exp(x[6]) + exp(x[7]) + S(2) * exp(x[8]) + exp(x[9]) - S(1);
   }
 };
+
 
 }  // namespace hs
