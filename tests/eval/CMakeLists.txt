@@ -1,1 +1,10 @@
 fmp_add_test(test_eval SOURCES test_eval.cpp LIBS fmp::eval LABELS eval)
+
+# The Hock-Schittkowski transcriptions of tests/sqp checked against Ipopt (when it is found).
+find_package(PkgConfig QUIET)
+if(FMP_WITH_IPOPT AND PKG_CONFIG_FOUND)
+  pkg_check_modules(FMP_HS_IPOPT QUIET IMPORTED_TARGET ipopt)
+  if(FMP_HS_IPOPT_FOUND)
+    fmp_add_test(test_hs_ipopt SOURCES test_hs_ipopt.cpp LIBS fmp::firmware PkgConfig::FMP_HS_IPOPT LABELS eval sqp)
+  endif()
+endif()
