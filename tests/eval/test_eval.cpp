@@ -224,16 +224,14 @@ TEST_CASE("ipopt: holds the running fixed point, meets the NLP constraints, agre
     CHECK(ip.plan.xd[n] == Approx(0.5).margin(1e-4));
   }
   // The same task through the firmware SQP: same solution (unique: objective 0, P(s, a) = s).
+  // A status disagreement is a finding: Ipopt solved this task, so the SQP must too.
   const host::PlanRecord sq = host::plan_task<double>(N, s, 1.05, 0.5, 1.05, 0.5);
-  if (sq.status == Status::solved) {
-    for (int n = 0; n < N; ++n) {
-      CHECK(ip.plan.alpha[n] == Approx(sq.alpha[n]).margin(1e-4));
-      CHECK(ip.plan.dL[n] == Approx(sq.dL[n]).margin(1e-4));
-      CHECK(ip.plan.y[n + 1] == Approx(sq.y[n + 1]).margin(1e-4));
-      CHECK(ip.plan.xd[n + 1] == Approx(sq.xd[n + 1]).margin(1e-4));
-    }
-  } else {
-    WARN("the SQP did not solve the fixed-point task (" << to_string(sq.status) << "): no comparison");
+  REQUIRE(sq.status == Status::solved);
+  for (int n = 0; n < N; ++n) {
+    CHECK(ip.plan.alpha[n] == Approx(sq.alpha[n]).margin(1e-4));
+    CHECK(ip.plan.dL[n] == Approx(sq.dL[n]).margin(1e-4));
+    CHECK(ip.plan.y[n + 1] == Approx(sq.y[n + 1]).margin(1e-4));
+    CHECK(ip.plan.xd[n + 1] == Approx(sq.xd[n + 1]).margin(1e-4));
   }
   // Judged by the simulator: the learned models are close enough that the plan is valid.
   CHECK(judge(ip.plan, true, 1.05, 0.5).outcome == Outcome::valid);

@@ -308,7 +308,7 @@ TEST_CASE("the exact-Hessian planner solves what BFGS solves, in fewer iteration
   CHECK(exact_its < bfgs_its);
 }
 
-TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved plans", "[planner]") {
+TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved plans, and does add some", "[planner]") {
   auto with = std::make_unique<FootstepPlanner<double, 4>>();
   auto without = std::make_unique<FootstepPlanner<double, 4>>();
   PlannerSettings<double> s;
@@ -316,7 +316,7 @@ TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved 
   REQUIRE(with->setup(s) == Status::solved);
   s.restart_on_infeasible = false;
   REQUIRE(without->setup(s) == Status::solved);
-  int solved_with = 0, solved_without = 0;
+  int solved_with = 0, solved_without = 0, rescued = 0;
   std::uint64_t state = 12345;
   auto uniform = [&](double lo, double hi) {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -336,6 +336,10 @@ TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved 
       CHECK(a.min_margin >= s.epsilon - 1e-8);
     }
     solved_without += sb == Status::solved;
+    rescued += sb == Status::infeasible && sa == Status::solved;
   }
   CHECK(solved_with >= solved_without);
+  // The restart earns its cost: at least one first verdict `infeasible` becomes a valid plan.
+  CHECK(rescued >= 1);
+  CHECK(solved_with == solved_without + rescued);
 }
