@@ -79,9 +79,9 @@ void print_counters(const NodeCounters& c, std::FILE* out, std::uint64_t sends, 
   rx("ApexState", c.apex);
   rx("GoalCommand", c.goal);
   rx("PlantHeartbeat", c.plant_heartbeat);
-  std::fprintf(out, "node: foreign %u unexpected %u heartbeats %u outbox overflow %u; sent %llu, send failures %llu, "
-                    "bus errors %llu, kernel drops %u\n",
-               c.foreign, c.unexpected, c.heartbeats, c.outbox_overflow, (unsigned long long)sends,
+  std::fprintf(out, "node: foreign %u unexpected %u goals refused (horizon) %u heartbeats %u outbox overflow %u; "
+                    "sent %llu, send failures %llu, bus errors %llu, kernel drops %u\n",
+               c.foreign, c.unexpected, c.goal_horizon_refused, c.heartbeats, c.outbox_overflow, (unsigned long long)sends,
                (unsigned long long)send_fail, (unsigned long long)bus_errors, kernel_drops);
 }
 
@@ -169,11 +169,12 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
         std::fprintf(f, "%s\"%s\": %u", i > 1 ? ", " : "", to_string(static_cast<FallbackReason>(i)), c.fallback_reason[i]);
       std::fprintf(f, "}, \"answered\": %u, \"plans\": %u, \"cold_starts\": %u, \"warm_starts\": %u, "
                       "\"fallbacks\": %u, \"previous_plan\": %u, \"max_margin\": %u, \"hold\": %u, \"rx_errors\": %u, "
-                      "\"foreign\": %u, \"unexpected\": %u, \"stopped\": %u, \"heartbeats\": %u, "
+                      "\"foreign\": %u, \"unexpected\": %u, \"stopped\": %u, \"goal_horizon_refused\": %u, \"heartbeats\": %u, "
                       "\"outbox_overflow\": %u, \"sent\": %llu, \"send_failures\": %llu, \"bus_errors\": %llu, "
                       "\"kernel_drops\": %u, \"clock\": \"%s\", \"max_solve_us\": %llu}\n",
                    c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
                    c.fallback_source[2], c.fallback_source[3], c.rx_errors(), c.foreign, c.unexpected, c.stopped,
+                   c.goal_horizon_refused,
                    c.heartbeats, c.outbox_overflow, (unsigned long long)sends, (unsigned long long)send_fail,
                    (unsigned long long)bus_errors, bus.rx_dropped(), o.plant_clock ? "plant" : "wall",
                    (unsigned long long)c.solve_us_max);

@@ -231,6 +231,12 @@ TEST_CASE("a frame with a valid CRC but an out-of-range signal is out_of_range",
   e2e_protect(a.data, PlannedAction::kDataId, 0);
   PlannedAction pa;
   CHECK(decode(a, pa) == DecodeStatus::out_of_range);
+
+  Frame h = encode(PlannerHeartbeat{}, 0);
+  insert_bits(h.data, layout::heartbeat::state, 3);  // no such NodeState
+  e2e_protect(h.data, PlannerHeartbeat::kDataId, 0);
+  PlannerHeartbeat ph;
+  CHECK(decode(h, ph) == DecodeStatus::out_of_range);
 }
 
 TEST_CASE("encode saturates instead of wrapping", "[can][messages]") {

@@ -50,8 +50,9 @@ struct Rig {
     Frame f;
     while (node->outbox().pop(f)) out.push_back(f);
   }
-  void goal(double y, double xd, std::uint16_t id = 1) {
+  void goal(double y, double xd, std::uint16_t id = 1, std::uint8_t horizon = 0) {
     GoalCommand g;
+    g.horizon = horizon;
     g.goal_id = id;
     g.y_goal = y;
     g.xd_goal = xd;
@@ -127,6 +128,30 @@ TEMPLATE_TEST_CASE("node: a normal apex gets a plan-sourced action, then warm-st
   r.clock.t += 300000;
   r.apex(9, double(r.node->last_plan().states(0, 1)), double(r.node->last_plan().states(1, 1)));
   CHECK(r.node->counters().cold_starts == 2);
+}
+
+TEMPLATE_TEST_CASE("node: a goal is adopted with Horizon 0 or the node's N and refused with any other", "[node]",
+                   double, float) {
+  Rig<TestType, 3> r;
+  r.goal(1.05, 0.3, 1, 4);  // due in 4 steps: this node plans 3
+  CHECK(r.node->counters().goal_horizon_refused == 1);
+  r.apex(1, 1.05, 0.0);
+  CHECK(r.answer().first.fallback);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_goal);
+  r.goal(1.05, 0.3, 1, 3);
+  std::size_t from = r.out.size();
+  r.apex(2, 1.05, 0.0);
+  CHECK_FALSE(r.answer(from).first.fallback);
+  CHECK(r.node->last_decision().source == ActionSource::plan);
+  // A later refused goal leaves the adopted one in place.
+  r.goal(1.1, 0.0, 2, 15);
+  CHECK(r.node->counters().goal_horizon_refused == 2);
+  from = r.out.size();
+  r.apex(3, 1.05, 0.3);
+  CHECK_FALSE(r.answer(from).first.fallback);
+  CHECK(r.node->last_decision().warm);  // same goal as before: a warm replan
+  r.goal(1.05, 0.3, 1, 0);
+  CHECK(r.node->counters().goal_horizon_refused == 2);
 }
 
 TEMPLATE_TEST_CASE("node: no goal yet gives a flagged max-margin fallback", "[node]", double, float) {

@@ -151,6 +151,7 @@ struct NodeCounters {
   std::uint32_t fallback_reason[kFallbackReasonCount] = {0, 0, 0, 0, 0, 0, 0};
   std::uint32_t planner_status[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // by Status, when it ran
   std::uint32_t stopped = 0;        // ApexStates with mode stopped
+  std::uint32_t goal_horizon_refused = 0;  // GoalCommands with a Horizon other than 0 or N
   std::uint32_t heartbeats = 0;
   std::uint32_t outbox_overflow = 0;
   std::uint64_t solve_us_max = 0;
@@ -279,6 +280,12 @@ class PlannerNode {
         count(counters_.goal, r);
         if (!r.usable()) return;
         const can::GoalCommand& g = rx_goal_.latest();
+        // Horizon 0 asks for the node's own; any other value must be the horizon this node
+        // plans with. A goal due at another step count is refused, not planned as if it fitted.
+        if (g.horizon != 0 && g.horizon != N) {
+          ++counters_.goal_horizon_refused;
+          return;
+        }
         const Vec2 goal(Scalar(g.y_goal), Scalar(g.xd_goal));
         if (!has_goal_ || g.goal_id != goal_id_ || (goal - goal_).cwiseAbs().maxCoeff() > Scalar(1e-6))
           goal_changed_ = true;

@@ -77,7 +77,6 @@ enum class NodeState : std::uint8_t {
   booting = 0,
   operational = 1,
   degraded = 2,  // running on fallbacks / missing inputs
-  fault = 3,
 };
 
 // ---- the common E2E header ----------------------------------------------------------------
@@ -122,7 +121,7 @@ inline constexpr SignalSpec all[] = {kCrcSignal,    kCounterSignal, status,  ape
                                      iterations,    solve_time_us,  min_margin, fallback};
 }  // namespace planner_status
 namespace heartbeat {  // PlannerHeartbeat and PlantHeartbeat share this layout
-inline constexpr SignalSpec state{"State", 12, 4, false, 1.0, 0.0, 0.0, 3.0, ""};
+inline constexpr SignalSpec state{"State", 12, 4, false, 1.0, 0.0, 0.0, 2.0, ""};
 inline constexpr SignalSpec uptime_ms{"Uptime", 16, 32, false, 1.0, 0.0, 0.0, 4294967295.0, "ms"};
 inline constexpr SignalSpec rx_errors{"RxErrors", 48, 16, false, 1.0, 0.0, 0.0, 65535.0, ""};
 inline constexpr SignalSpec all[] = {kCrcSignal, kCounterSignal, state, uptime_ms, rx_errors};
@@ -155,7 +154,7 @@ struct PlannedAction {
 struct GoalCommand {
   static constexpr std::uint32_t kId = kGoalCommandId;
   static constexpr std::uint16_t kDataId = kGoalCommandDataId;
-  std::uint8_t horizon = 0;    // planning horizon in steps, 0 = the node's default (0..15)
+  std::uint8_t horizon = 0;    // steps to the goal (0..15): 0 = the node's horizon; another value must equal it
   std::uint16_t goal_id = 0;   // changes when the goal changes
   double y_goal = 0.0;         // [0, 2] l0
   double xd_goal = 0.0;        // [-4, 4] sqrt(g l0)
