@@ -6,8 +6,10 @@ target_include_directories(fmp_firmware INTERFACE
 target_link_libraries(fmp_firmware INTERFACE Eigen3::Eigen)
 target_compile_definitions(fmp_firmware INTERFACE EIGEN_MPL2_ONLY)
 
-# What firmware tests and embedded images link: any dynamic allocation inside Eigen aborts.
-# (Host tools that also use dynamic Eigen, e.g. training, link fmp::firmware instead.)
+# What firmware tests and embedded images link: EIGEN_NO_MALLOC reports any dynamic allocation
+# inside Eigen through eigen_assert, which NDEBUG removes; tests/planner/test_eigen_checks.cpp
+# defines eigen_assert so the check runs in every build type. (Host tools that also use dynamic
+# Eigen, e.g. training, link fmp::firmware instead.)
 add_library(fmp_firmware_strict INTERFACE)
 add_library(fmp::firmware_strict ALIAS fmp_firmware_strict)
 target_link_libraries(fmp_firmware_strict INTERFACE fmp_firmware)

@@ -2,3 +2,5 @@ fmp_add_test(test_planner SOURCES test_planner.cpp LIBS fmp::firmware_strict)
 # Overrides the global allocation functions: its own executable.
 fmp_add_test(test_planner_no_alloc SOURCES test_planner_no_alloc.cpp LIBS fmp::firmware_strict)
 fmp_add_test(test_symmetric_eigen SOURCES test_symmetric_eigen.cpp LIBS fmp::firmware_strict)
+# Defines eigen_assert itself (Eigen's checks live under NDEBUG): its own executable.
+fmp_add_test(test_eigen_checks SOURCES test_eigen_checks.cpp LIBS fmp::firmware_strict)
