@@ -200,6 +200,8 @@ struct FixedClock {
 template <typename Scalar, int N, class PModel = models::ReturnMapModel,
           class MModel = models::FailureMarginModel>
 class PlannerNode {
+  static_assert(N >= 1 && N <= 15, "GoalCommand.Horizon (4 bits, 0 = the node's) must be able to name N");
+
  public:
   using Planner = FootstepPlanner<Scalar, N, PModel, MModel>;
   using PlanType = Plan<Scalar, N>;

@@ -163,6 +163,8 @@ class SqpSolver {
  public:
   using Scalar = typename Problem::Scalar;
   static constexpr int NX = Problem::NX, NE = Problem::NE, NI = Problem::NI;
+  static_assert(NX >= 1 && NE >= 0 && NI >= 0, "SQP sizes: at least one variable");
+  static_assert(std::is_floating_point<Scalar>::value, "the SQP needs a floating-point Scalar");
   using Settings = SqpSettings<Scalar>;
   using Workspace = SqpWorkspace<Scalar, NX, NE, NI>;
   using Result = SqpResult<Scalar, NX, NE, NI>;
