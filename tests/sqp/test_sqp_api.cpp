@@ -152,7 +152,12 @@ TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
   s.abandon_violation = nan; bad(s); s = {};
   // The exact Hessian is asked of a problem that has none.
   s.hessian = fmp::SqpHessian::exact;
-  CHECK(Solver::solve(P{}, s, P::x0(), ws, r) == fmp::Status::bad_settings);
+  {
+    using PB = hs::NlpBfgs<double, hs::HS71>;
+    static fmp::SqpSolver<PB>::Workspace wsb;
+    fmp::SqpSolver<PB>::Result rb;
+    CHECK(fmp::SqpSolver<PB>::solve(PB{}, s, P::x0(), wsb, rb) == fmp::Status::bad_settings);
+  }
   s = {};
   Eigen::Matrix<double, 4, 1> x0 = P::x0();
   x0(2) = nan;

@@ -499,12 +499,17 @@ class SqpSolver {
       for (int j = 0; j < NX; ++j) g(j) -= e.JI(i, j) * w.lI(i);
     return g;
   }
-  static bool converged(const Workspace& w, const Settings& set, Result& res) {
+  // KKT test at w.x. Stationarity is relative to the largest multiplier and objective
+  // gradient entry (at least 1): rounding in grad f and J scales with them, in float above all.
+  // When it passes, w.z becomes the bound multipliers the test used, so the result's
+  // multipliers satisfy the stationarity it reports.
+  static bool converged(Workspace& w, const Settings& set, Result& res) {
     const Vec gl = lagrangian_gradient(w.ev, w);
     Scalar scale = Scalar(1);
-    for (int i = 0; i < NX; ++i) scale = std::max(scale, std::abs(w.z(i)));
+    for (int i = 0; i < NX; ++i) scale = std::max({scale, std::abs(w.z(i)), std::abs(w.ev.grad(i))});
     scale = std::max(scale, max_multiplier(w));
     Scalar stat = Scalar(0), comp = Scalar(0);
+    Vec z_used = w.z;
     for (int i = 0; i < NX; ++i) {
       // Bound multipliers: estimated as the part of grad L that the active bounds absorb.
       Scalar zi = w.z(i);
@@ -513,13 +518,16 @@ class SqpSolver {
       if (at_lo && gl(i) > Scalar(0)) zi = gl(i);
       else if (at_hi && gl(i) < Scalar(0)) zi = gl(i);
       else if (!at_lo && !at_hi) zi = Scalar(0);
+      z_used(i) = zi;
       stat = std::max(stat, std::abs(gl(i) - zi));
     }
     for (int i = 0; i < NI; ++i) comp = std::max(comp, std::abs(w.lI(i) * std::max(w.ev.cI(i), Scalar(0))));
     res.stationarity = stat / scale;
     res.complementarity = comp / scale;
-    return res.stationarity <= set.tol_opt && res.complementarity <= set.tol_opt &&
-           violation_inf(w, w.ev) <= set.tol_feas;
+    const bool ok = res.stationarity <= set.tol_opt && res.complementarity <= set.tol_opt &&
+                    violation_inf(w, w.ev) <= set.tol_feas;
+    if (ok) w.z = z_used;
+    return ok;
   }
   static Status solve_qp(Workspace& w, const Settings& set, bool warm) {
     using QpE = typename Workspace::QpE;
