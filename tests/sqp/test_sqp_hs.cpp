@@ -143,7 +143,7 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 //               Ipopt's interior path reaches the global one)
 //   HS46        BFGS only: singular Hessian at the solution, sublinear convergence, iteration cap
 //   HS56        exact only: the floored Hessian gives long steps along negative curvature; the
-//               SQP ends at the iteration cap
+//               SQP runs away and declares the problem infeasible
 //   HS106       badly scaled (constraints of order 1e6 against an absolute feasibility
 //               tolerance): iteration cap
 //   HS116       BFGS only: iteration cap
