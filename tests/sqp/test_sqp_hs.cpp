@@ -105,9 +105,9 @@ struct Tally {
 
 template <typename S, class Def>
 void run_def(fmp::SqpHessian mode, double tol, Tally& t) {
-  Outcome o;
-  if (mode == fmp::SqpHessian::exact) o = run_one<S, Def>(hs::Nlp<S, Def>{}, mode, tol);
-  else o = run_one<S, Def>(hs::NlpBfgs<S, Def>{}, mode, tol);
+  // One problem type for both modes (BFGS never calls hessian()): half the solver
+  // instantiations, which dominate this file's build time.
+  const Outcome o = run_one<S, Def>(hs::Nlp<S, Def>{}, mode, tol);
   ++t.problems;
   t.at_optimum += o.at_optimum;
   t.wrong_solved += o.solved && !o.second_order;
