@@ -2,6 +2,9 @@
 // with its gradient and Hessian in fixed-size Eigen storage (no allocation), so one hand-written
 // f, c_E, c_I per problem gives the SQP its gradients and Jacobians, its exact-Hessian mode the
 // Lagrangian's second derivatives, and Ipopt the same problem with exact derivatives.
+// The operations that touch the Hessian are kept out of line: inlined into every expression of
+// 67 problems, their unrolled N x N arithmetic made one translation unit need > 20 GB to
+// compile under ASan.
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
@@ -24,25 +27,25 @@ struct Dual2 {
     return d;
   }
   // phi(a) from phi(a.v), phi'(a.v), phi''(a.v): the chain rule to second order.
-  static Dual2 chain(const Dual2& a, S f0, S f1, S f2) {
+  EIGEN_DONT_INLINE static Dual2 chain(const Dual2& a, S f0, S f1, S f2) {
     Dual2 r(f0);
     r.g = f1 * a.g;
     r.h = f1 * a.h + f2 * (a.g * a.g.transpose());
     return r;
   }
-  Dual2& operator+=(const Dual2& b) { v += b.v; g += b.g; h += b.h; return *this; }
-  Dual2& operator-=(const Dual2& b) { v -= b.v; g -= b.g; h -= b.h; return *this; }
+  EIGEN_DONT_INLINE Dual2& operator+=(const Dual2& b) { v += b.v; g += b.g; h += b.h; return *this; }
+  EIGEN_DONT_INLINE Dual2& operator-=(const Dual2& b) { v -= b.v; g -= b.g; h -= b.h; return *this; }
   Dual2& operator*=(const Dual2& b) { return *this = *this * b; }
   Dual2& operator/=(const Dual2& b) { return *this = *this / b; }
 
   friend Dual2 operator+(Dual2 a, const Dual2& b) { return a += b; }
   friend Dual2 operator-(Dual2 a, const Dual2& b) { return a -= b; }
-  friend Dual2 operator-(const Dual2& a) {
+  EIGEN_DONT_INLINE friend Dual2 operator-(const Dual2& a) {
     Dual2 r;
     r.v = -a.v; r.g = -a.g; r.h = -a.h;
     return r;
   }
-  friend Dual2 operator*(const Dual2& a, const Dual2& b) {
+  EIGEN_DONT_INLINE friend Dual2 operator*(const Dual2& a, const Dual2& b) {
     Dual2 r(a.v * b.v);
     r.g = a.v * b.g + b.v * a.g;
     r.h = a.v * b.h + b.v * a.h + a.g * b.g.transpose() + b.g * a.g.transpose();

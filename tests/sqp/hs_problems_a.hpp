@@ -260,7 +260,7 @@ struct HS116 : NoEq {
   }
   template <class S, class T> static T f(const T* x) { return x[10] + x[11] + x[12]; }
   template <class S, class T> static void in(const T* x, T* g) {
-    const S a(0.002), b(1.262626), c(1.231059), d(0.03475), e(0.975), k(0.00975);
+    const S a = S(0.002), b = S(1.262626), c = S(1.231059), d = S(0.03475), e = S(0.975), k = S(0.00975);
     g[0] = x[2] - x[1];
     g[1] = x[1] - x[0];
     g[2] = S(1) - a * x[6] + a * x[7];

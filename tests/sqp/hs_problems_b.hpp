@@ -1,5 +1,8 @@
 // Hock-Schittkowski problems, extension b (see hs_problems.hpp for the format and sources).
 #pragma once
+#include <tuple>
+#include <utility>
+
 #include "hs_problems.hpp"
 
 namespace hs {
@@ -514,8 +517,10 @@ struct HS118 : NoEq {
   }
 };
 
-using ListB = std::tuple<HS33, HS34, HS35, HS36, HS37, HS38, HS41, HS42, HS43, HS46, HS47, HS48, HS49, HS50,
-                         HS51, HS52, HS53, HS56, HS60, HS61, HS63, HS64, HS65, HS66, HS72, HS76, HS80, HS81, HS83,
-                         HS106, HS113, HS118>;
+using ListB1 = std::tuple<HS33, HS34, HS35, HS36, HS37, HS38, HS41, HS42, HS43, HS46, HS47, HS48, HS49, HS50,
+                          HS51, HS52>;
+using ListB2 = std::tuple<HS53, HS56, HS60, HS61, HS63, HS64, HS65, HS66, HS72, HS76, HS80, HS81, HS83, HS106,
+                          HS113, HS118>;
+using ListB = decltype(std::tuple_cat(std::declval<ListB1>(), std::declval<ListB2>()));
 
 }  // namespace hs

@@ -1,0 +1,144 @@
+// The Hock-Schittkowski runner: solves each problem of a list from its standard start with
+// default settings and checks a `solved` point independently of the solver. The list is split
+// into parts (hs_part*.cpp), one translation unit each, so the build's memory and time per unit
+// stay bounded and the parts compile in parallel; test_sqp_hs.cpp adds the parts up.
+#pragma once
+#include <Eigen/SVD>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <tuple>
+
+#include "hs_list.hpp"
+
+namespace hs {
+
+
+template <class V>
+inline double inf_norm(const V& v) {
+  double m = 0;
+  for (int i = 0; i < v.size(); ++i) m = std::max(m, std::abs(double(v(i))));
+  return m;
+}
+
+struct Outcome {
+  bool solved = false;        // the solver says solved
+  bool at_optimum = false;    // solved, f and violation within tolerance of f*
+  bool second_order = true;   // solved implies a KKT point without negative curvature
+  fmp::Status status = fmp::Status::numerical_failure;
+  double f = 0, viol = 0;
+  int iterations = 0;
+};
+
+template <typename S, class Def, class P>
+Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol) {
+  using Solver = fmp::SqpSolver<P>;
+  static typename Solver::Workspace ws;
+  typename Solver::Result r;
+  fmp::SqpSettings<S> set;
+  set.hessian = mode;
+  Outcome o;
+  o.status = Solver::solve(prob, set, hs::Nlp<S, Def>::x0(), ws, r);
+  o.f = double(r.f);
+  o.viol = double(r.max_violation);
+  o.iterations = r.iterations;
+  o.solved = o.status == fmp::Status::solved;
+  if (!o.solved) return o;
+  o.at_optimum = std::abs(o.f - Def::fstar) <= tol * std::max(1.0, std::abs(Def::fstar)) && o.viol <= tol;
+
+  // Independent optimality check, in double at the returned point and multipliers.
+  using N = hs::Nlp<double, Def>;
+  constexpr int n = Def::n;
+  const Eigen::Matrix<double, n, 1> x = r.x.template cast<double>();
+  fmp::NlpEvaluation<double, n, Def::me, Def::mi> e;
+  N{}.evaluate(x, e);
+  const Eigen::Matrix<double, Def::me, 1> lE = r.lambda_E.template cast<double>();
+  const Eigen::Matrix<double, Def::mi, 1> lI = r.lambda_I.template cast<double>();
+  const Eigen::Matrix<double, n, 1> z = r.z.template cast<double>();
+  const Eigen::Matrix<double, n, 1> gl = e.grad - e.JE.transpose() * lE - e.JI.transpose() * lI - z;
+  const double mult = std::max({1.0, inf_norm(lE), inf_norm(lI), inf_norm(z)});
+  const double kkt_tol = std::is_same<S, float>::value ? 1e-2 : 1e-5;
+  const double gscale = std::max(1.0, inf_norm(e.grad));
+  bool ok = gl.cwiseAbs().maxCoeff() <= kkt_tol * std::max(mult, gscale);
+  // Active set: equalities, inequalities and bounds at zero (within tol) with any multiplier.
+  Eigen::Matrix<double, n, n> A = Eigen::Matrix<double, n, n>::Zero();  // rows: active gradients
+  Eigen::Matrix<double, n, 1> xl, xu;
+  N{}.bounds(xl, xu);
+  int rows = 0;
+  auto add = [&](auto&& row_of, int i) {  // more active rows than variables: the null space is {0}
+    const int row = rows < n ? rows++ : n - 1;
+    for (int j = 0; j < n; ++j) A(row, j) += row_of(i, j);
+  };
+  const double act = std::is_same<S, float>::value ? 1e-3 : 1e-6;
+  for (int i = 0; i < Def::me; ++i) add(e.JE, i);
+  for (int i = 0; i < Def::mi; ++i)
+    if (e.cI(i) <= act) add(e.JI, i);
+  for (int i = 0; i < n; ++i) {
+    if (std::abs(x(i) - xl(i)) <= act * std::max(1.0, std::abs(xl(i))) ||
+        std::abs(x(i) - xu(i)) <= act * std::max(1.0, std::abs(xu(i))))
+      add(Eigen::Matrix<double, n, n>::Identity(), i);
+  }
+  Eigen::JacobiSVD<Eigen::Matrix<double, n, n>> svd(A, Eigen::ComputeFullV);
+  const auto& sv = svd.singularValues();
+  const double smax = std::max(sv(0), 1e-300);
+  Eigen::Matrix<double, n, n> Pn = Eigen::Matrix<double, n, n>::Identity();  // null-space projector
+  for (int k = 0; k < n; ++k)
+    if (sv(k) > 1e-8 * smax) Pn -= svd.matrixV().col(k) * svd.matrixV().col(k).transpose();
+  const Eigen::Matrix<double, n, n> H = N::lagrangian_hessian(x, lE, lI);
+  const Eigen::Matrix<double, n, n> PHP = Pn * H * Pn;
+  Eigen::Matrix<double, n, 1> d;
+  Eigen::Matrix<double, n, n> V;
+  static_cast<void>(fmp::symmetric_eigen<double, n>(PHP, d, V, 64));
+  const double curv_tol = (std::is_same<S, float>::value ? 1e-2 : 1e-5) * std::max(1.0, H.cwiseAbs().maxCoeff());
+  ok = ok && d.minCoeff() >= -curv_tol;
+  o.second_order = ok;
+  return o;
+}
+
+struct Tally {
+  int problems = 0, at_optimum = 0, wrong_solved = 0;
+  std::string misses;  // names of the problems not at their optimum, space-separated
+  Tally& operator+=(const Tally& o) {
+    problems += o.problems;
+    at_optimum += o.at_optimum;
+    wrong_solved += o.wrong_solved;
+    if (!o.misses.empty()) misses += (misses.empty() ? "" : " ") + o.misses;
+    return *this;
+  }
+};
+
+template <typename S, class Def>
+void run_def(fmp::SqpHessian mode, double tol, Tally& t) {
+  // One problem type for both modes (BFGS never calls hessian()): half the solver
+  // instantiations, which dominate this file's build time.
+  const Outcome o = run_one<S, Def>(hs::Nlp<S, Def>{}, mode, tol);
+  ++t.problems;
+  t.at_optimum += o.at_optimum;
+  t.wrong_solved += o.solved && !o.second_order;
+  if (!o.at_optimum) t.misses += std::string(t.misses.empty() ? "" : " ") + Def::name;
+  const bool fail = !o.at_optimum || !o.second_order;
+  if (fail || std::getenv("FMP_HS_VERBOSE"))
+    std::printf("%-6s %-5s %-5s %-18s f %.10g (f* %.10g) viol %.2g its %d%s%s\n", Def::name,
+                std::is_same<S, float>::value ? "float" : "double", mode == fmp::SqpHessian::exact ? "exact" : "bfgs",
+                fmp::to_string(o.status), o.f, Def::fstar, o.viol, o.iterations, o.at_optimum ? "" : "  MISS",
+                o.solved && !o.second_order ? "  NOT-SECOND-ORDER" : "");
+}
+
+template <typename S, class... Defs>
+Tally run_list(std::tuple<Defs...>*, fmp::SqpHessian mode, double tol) {
+  Tally t;
+  (run_def<S, Defs>(mode, tol, t), ...);
+  return t;
+}
+
+// One part of hs::AllProblems, in its order; `single` selects float, else double.
+constexpr int kParts = 4;
+Tally run_part0(bool single, fmp::SqpHessian mode, double tol);
+Tally run_part1(bool single, fmp::SqpHessian mode, double tol);
+Tally run_part2(bool single, fmp::SqpHessian mode, double tol);
+Tally run_part3(bool single, fmp::SqpHessian mode, double tol);
+// HS38, HS71, HS100, HS118: one problem of each shape (hs_shapes.cpp).
+Tally run_shapes(bool single, fmp::SqpHessian mode, double tol);
+
+
+}  // namespace hs
