@@ -1,5 +1,5 @@
-// qp_solve FILE...: solves each QP text file (../shared/testdata/qp format) with the firmware
-// QP solver and prints one CSV row per file:
+// qp_solve FILE...: solves each QP text file (the tests/data/qp format, tests/data/README.md)
+// with the firmware QP solver and prints one CSV row per file:
 //   name,status,objective,iterations,max_violation,solve_us
 // A file that cannot be read gives an error on stderr naming the file and the token; the
 // other files are still processed and the exit status is 1.

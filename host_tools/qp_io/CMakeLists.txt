@@ -1,4 +1,4 @@
-# Reader for the dense QP text format of ../shared/testdata/qp (see its README).
+# Reader for the dense QP text format of tests/data/qp (see tests/data/README.md).
 add_library(fmp_qp_io qp_io.cpp)
 add_library(fmp::qp_io ALIAS fmp_qp_io)
 target_include_directories(fmp_qp_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

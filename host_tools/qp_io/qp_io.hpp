@@ -1,4 +1,4 @@
-// Host-side reader for the dense QP text format (../shared/testdata/qp/README.md):
+// Host-side reader for the dense QP text format (tests/data/README.md, "The text format"):
 //   NAME n m f_opt / P (n*n) / q (n) / r / A (m*n) / l (m) / u (m) / lb (n) / ub (n)
 // Errors name the file and the token: "FILE: token K ('TEXT'): why".
 #pragma once

@@ -1,4 +1,4 @@
-// Implements ../shared/spec/aslip-model.md §1-4. See aslip.hpp for the contract.
+// Implements docs/model.md §1-4. See aslip.hpp for the contract.
 #include "sim/aslip.hpp"
 
 #include <algorithm>

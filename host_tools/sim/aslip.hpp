@@ -1,5 +1,5 @@
-// The aSLIP hopper simulator: one apex-to-apex step, exactly as ../shared/spec/aslip-model.md
-// §1-4 defines it. Flight is closed form; stance is integrated with an adaptive Dormand-Prince
+// The aSLIP hopper simulator: one apex-to-apex step, exactly as docs/model.md §1-4 defines
+// it. Flight is closed form; stance is integrated with an adaptive Dormand-Prince
 // 8(5,3) method (DOP853), and every event (touchdown, maximum compression, liftoff, each failure) is
 // located on the dense output and polished with Newton steps, not taken at the nearest step.
 //

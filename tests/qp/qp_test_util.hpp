@@ -9,8 +9,8 @@
 
 namespace fmp::test {
 
-inline std::string shared_dir() { return std::string(FMP_SOURCE_DIR) + "/../shared"; }
-inline std::string qp_dir() { return shared_dir() + "/testdata/qp"; }
+// The Maros-Meszaros QP files, kept in the repository (tests/data/README.md).
+inline std::string qp_dir() { return std::string(FMP_SOURCE_DIR) + "/tests/data/qp"; }
 
 // KKT residuals of a QP result, computed from the problem data only (OSQP sign convention:
 // Hx + g + A_eq'y_eq + C'y_in + y_bound = 0, y <= 0 on active lower sides, >= 0 on upper).

@@ -1,4 +1,4 @@
-// Every Maros-Meszaros file of ../shared/testdata/qp (and many-rows/) solves to the
+// Every Maros-Meszaros file of tests/data/qp (and many-rows/) solves to the
 // published optimum: |f - f*| <= 1e-6 max(1, |f*|) (HS268, S268: |f| <= 1e-6 absolutely,
 // the exact optimum being 0), max violation <= 1e-6.
 #include <catch2/catch.hpp>

@@ -40,8 +40,8 @@ TEST_CASE("qp_io parses the format", "[qp][io]") {
   CHECK_FALSE(fmp::host::to_problem(d, too_small));
 }
 
-TEST_CASE("qp_io reads every shared file", "[qp][io]") {
-  const std::string dir = std::string(FMP_SOURCE_DIR) + "/../shared/testdata/qp/";
+TEST_CASE("qp_io reads the QP files of tests/data/qp", "[qp][io]") {
+  const std::string dir = std::string(FMP_SOURCE_DIR) + "/tests/data/qp/";
   for (const char* f : {"HS21.txt", "QAFIRO.txt", "many-rows/DUALC8.txt"}) {
     const fmp::host::QpData d = fmp::host::read_qp_file(dir + f);
     CHECK(d.n > 0);

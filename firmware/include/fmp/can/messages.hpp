@@ -2,7 +2,7 @@
 // The DBC file firmware/can/fmp_hopper.dbc describes the same layout; tests/can checks that
 // the two agree signal by signal. Documentation: firmware/can/README.md.
 //
-// Units are the spec's nondimensional ones (../shared/spec/aslip-model.md §1): lengths in l0,
+// Units are the spec's nondimensional ones (docs/model.md §1): lengths in l0,
 // speeds in sqrt(g l0), angles in rad; time on the bus is in microseconds / milliseconds.
 //
 // Every message is a classical CAN data frame, standard 11-bit identifier, DLC 8, protected
