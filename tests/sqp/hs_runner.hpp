@@ -132,13 +132,11 @@ Tally run_list(std::tuple<Defs...>*, fmp::SqpHessian mode, double tol) {
 }
 
 // One part of hs::AllProblems, in its order; `single` selects float, else double.
-constexpr int kParts = 4;
 Tally run_part0(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part1(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part2(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part3(bool single, fmp::SqpHessian mode, double tol);
 // HS38, HS71, HS100, HS118: one problem of each shape (hs_shapes.cpp).
 Tally run_shapes(bool single, fmp::SqpHessian mode, double tol);
-
 
 }  // namespace hs
