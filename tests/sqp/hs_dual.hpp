@@ -2,9 +2,9 @@
 // with its gradient and Hessian in fixed-size Eigen storage (no allocation), so one hand-written
 // f, c_E, c_I per problem gives the SQP its gradients and Jacobians, its exact-Hessian mode the
 // Lagrangian's second derivatives, and Ipopt the same problem with exact derivatives.
-// The operations that touch the Hessian are kept out of line: inlined into every expression of
-// 67 problems, their unrolled N x N arithmetic made one translation unit need > 20 GB to
-// compile under ASan.
+// The operations that touch the Hessian are kept out of line, so their N x N arithmetic is
+// compiled once per size instead of inlined into every expression of every problem (build cost:
+// docs/design-notes.md; most of it is the solver's instantiations, not these).
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
