@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(fmp VERSION 0.1.0 LANGUAGES CXX C
+project(fmp VERSION 0.2.0 LANGUAGES CXX C
         DESCRIPTION "Failure-margin footstep planner firmware for an aSLIP hopper")
 
 # Targets:
@@ -12,6 +12,12 @@ option(FMP_BUILD_TESTS "Build the tests" ON)
 option(FMP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FMP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FMP_WITH_IPOPT "Build the Ipopt reference solver for the evaluation" ON)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(fmp_is_top_level ON)
+else()
+  set(fmp_is_top_level OFF)
+endif()
+option(FMP_INSTALL "Generate the install rules (headers, CMake package, pkg-config file)" ${fmp_is_top_level})
 option(FMP_HOST_X86_64_V3 "Host builds use -march=x86-64-v3 (AVX2+FMA) when this CPU has it" ON)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -43,6 +49,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
+if(FMP_INSTALL)
+  include(FmpInstall)
+endif()
 if(FMP_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(codegen)

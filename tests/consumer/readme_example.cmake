@@ -1,0 +1,22 @@
+# cmake -DFMP_SOURCE_DIR=.. -P readme_example.cmake: the README's C++ example is
+# examples/plan_one/main.cpp verbatim, so the code a user copies is the code the tests build.
+file(READ ${FMP_SOURCE_DIR}/README.md readme)
+file(READ ${FMP_SOURCE_DIR}/examples/plan_one/main.cpp example)
+string(FIND "${readme}" "## Use it in your project" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "README.md has no 'Use it in your project' section")
+endif()
+string(SUBSTRING "${readme}" ${at} -1 section)
+string(FIND "${section}" "```cpp\n" begin)
+if(begin EQUAL -1)
+  message(FATAL_ERROR "README.md: no ```cpp block in 'Use it in your project'")
+endif()
+math(EXPR begin "${begin} + 7")
+string(SUBSTRING "${section}" ${begin} -1 section)
+string(FIND "${section}" "```" end)
+string(SUBSTRING "${section}" 0 ${end} code)
+# main.cpp starts with a one-line comment that the README leaves out.
+string(REGEX REPLACE "^//[^\n]*\n" "" example "${example}")
+if(NOT code STREQUAL example)
+  message(FATAL_ERROR "README.md's example differs from examples/plan_one/main.cpp:\n--- README\n${code}\n--- main.cpp\n${example}")
+endif()
