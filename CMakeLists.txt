@@ -6,6 +6,8 @@ project(fmp VERSION 0.2.0 LANGUAGES CXX C
 #   firmware/    header-only planner library (fmp::firmware), no heap, Eigen fixed-size
 #   host_tools/  simulator, data, training, evaluation, HIL harness, command-line tools
 #   codegen/     exporter that writes the constexpr model headers into firmware/models
+#   python/      the Python module fmp (pybind11): plan, simulate, predict on numpy arrays
+#   examples/    small programs built against the package (tests/consumer builds them)
 #   tests/       Catch2 tests, registered with ctest
 option(FMP_BUILD_HOST_TOOLS "Build the host tools (simulator, training, CLIs)" ON)
 option(FMP_BUILD_TESTS "Build the tests" ON)
@@ -18,7 +20,7 @@ else()
   set(fmp_is_top_level OFF)
 endif()
 option(FMP_INSTALL "Generate the install rules (headers, CMake package, pkg-config file)" ${fmp_is_top_level})
-option(FMP_HOST_X86_64_V3 "Host builds use -march=x86-64-v3 (AVX2+FMA) when this CPU has it" ON)
+option(FMP_HOST_X86_64_V3 "Build host code with -march=x86-64-v3 (AVX2+FMA); the result needs such a CPU" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -35,15 +37,15 @@ if(FMP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# AVX2 + FMA roughly halve the networks' forward + Jacobian time. Project-wide on purpose:
-# mixing flags across translation units changes Eigen's alignment and breaks the ODR.
-if(FMP_HOST_X86_64_V3 AND NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
-   AND EXISTS /proc/cpuinfo)
-  file(STRINGS /proc/cpuinfo fmp_cpu_flags REGEX "^flags" LIMIT_COUNT 1)
-  if(fmp_cpu_flags MATCHES " avx2" AND fmp_cpu_flags MATCHES " fma" AND fmp_cpu_flags MATCHES " bmi2")
-    add_compile_options(-march=x86-64-v3)
-    message(STATUS "fmp: host code built for x86-64-v3 (AVX2, FMA)")
+# Opt-in: AVX2 + FMA roughly halve the networks' forward + Jacobian time, but the binaries then
+# need an x86-64-v3 CPU. Project-wide on purpose: mixing flags across translation units changes
+# Eigen's alignment and breaks the ODR, so a consumer must build its own code with the same flag.
+if(FMP_HOST_X86_64_V3)
+  if(CMAKE_CROSSCOMPILING OR NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    message(FATAL_ERROR "FMP_HOST_X86_64_V3=ON is for x86-64 host builds; this build targets ${CMAKE_SYSTEM_PROCESSOR}")
   endif()
+  add_compile_options(-march=x86-64-v3)
+  message(STATUS "fmp: host code built for x86-64-v3 (AVX2, FMA); it will not run on older CPUs")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -55,10 +57,12 @@ endif()
 if(FMP_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(codegen)
+  add_subdirectory(python)  # the Python module, when pybind11 and the Python headers are present
 endif()
 if(FMP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(examples)
 endif()
 if(FMP_BUILD_BENCHMARKS AND FMP_BUILD_HOST_TOOLS)
   add_subdirectory(benchmarks)

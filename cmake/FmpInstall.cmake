@@ -1,5 +1,6 @@
 # Install rules: the header-only firmware (fmp::firmware, fmp::firmware_strict) as a CMake
-# package (find_package(fmp 0.2)) and a pkg-config file. The host tools are not installed.
+# package (find_package(fmp 0.2)) and a pkg-config file. The host tools are not installed; the
+# Python module installs itself (python/CMakeLists.txt, component python).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
