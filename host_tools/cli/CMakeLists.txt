@@ -3,7 +3,7 @@
 function(fmp_add_tool name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE fmp::common ${T_LIBS})
+  target_link_libraries(${name} PRIVATE fmp::common fmp::firmware ${T_LIBS})  # fmp::firmware: fmp/version.hpp
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   fmp_warnings(${name})
 endfunction()

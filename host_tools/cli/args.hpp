@@ -1,36 +1,49 @@
-// Minimal "--name value" option parsing shared by the command-line tools.
+// "--name value" / "--name=value" option parsing shared by the command-line tools. Every
+// mistake is a UsageError (exit 64): an unknown option, a repeated one, a value given to a
+// flag, a missing value, more positional arguments than the tool takes.
 #pragma once
 #include <cstdlib>
 #include <map>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "cli/tool.hpp"
 
 namespace fmp::host {
 
 class Args {
  public:
-  // Parses argv[first..]; `flags` take no value, every other option takes one.
+  // Parses argv[first..]; `flags` take no value, every other option in `known` takes one;
+  // at most `max_positional` arguments that are not options.
   Args(int argc, char** argv, int first, const std::set<std::string>& known,
-       const std::set<std::string>& flags = {}) {
+       const std::set<std::string>& flags = {}, std::size_t max_positional = 0) {
     for (int i = first; i < argc; ++i) {
       std::string a = argv[i];
-      if (a.rfind("--", 0) != 0) {
+      if (a.size() > 1 && a[0] == '-' && a.rfind("--", 0) != 0 && !looks_numeric(a))
+        throw UsageError("unknown option " + a + " (options are spelled --name)");
+      if (a.rfind("--", 0) != 0 || a == "--") {
+        if (positional_.size() >= max_positional)
+          throw UsageError(max_positional == 0 ? "unexpected argument '" + a + "'"
+                                               : "unexpected argument '" + a + "' (at most " +
+                                                     std::to_string(max_positional) + " expected)");
         positional_.push_back(a);
         continue;
       }
       std::string name = a.substr(2), value;
       const auto eq = name.find('=');
-      if (eq != std::string::npos) {
+      const bool inline_value = eq != std::string::npos;
+      if (inline_value) {
         value = name.substr(eq + 1);
         name = name.substr(0, eq);
-      } else if (!flags.count(name)) {
-        if (i + 1 >= argc) throw std::runtime_error("option --" + name + " needs a value");
+      }
+      if (!known.count(name) && !flags.count(name)) throw UsageError("unknown option --" + name);
+      if (flags.count(name) && inline_value) throw UsageError("option --" + name + " takes no value");
+      if (!flags.count(name) && !inline_value) {
+        if (i + 1 >= argc) throw UsageError("option --" + name + " needs a value");
         value = argv[++i];
       }
-      if (!known.count(name) && !flags.count(name))
-        throw std::runtime_error("unknown option --" + name);
+      if (values_.count(name)) throw UsageError("option --" + name + " given twice");
       values_[name] = value;
     }
   }
@@ -44,7 +57,7 @@ class Args {
     return parse_number(name, str(name));
   }
   double required_number(const std::string& name) const {
-    if (!has(name)) throw std::runtime_error("missing required option --" + name);
+    if (!has(name)) throw UsageError("missing required option --" + name);
     return parse_number(name, str(name));
   }
   long integer(const std::string& name, long fallback, long lo, long hi) const {
@@ -52,10 +65,10 @@ class Args {
     const std::string& s = values_.at(name);
     char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);
-    if (s.empty() || *end != '\0') throw std::runtime_error("--" + name + ": '" + s + "' is not an integer");
+    if (s.empty() || *end != '\0') throw UsageError("--" + name + ": '" + s + "' is not an integer");
     if (v < lo || v > hi)
-      throw std::runtime_error("--" + name + ": " + s + " is outside [" + std::to_string(lo) + ", " +
-                               std::to_string(hi) + "]");
+      throw UsageError("--" + name + ": " + s + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "]");
     return v;
   }
   const std::vector<std::string>& positional() const { return positional_; }
@@ -65,8 +78,14 @@ class Args {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0' || v != v || v - v != 0)
-      throw std::runtime_error("--" + name + ": '" + s + "' is not a finite number");
+      throw UsageError("--" + name + ": '" + s + "' is not a finite number");
     return v;
+  }
+  // "-0.5" is a value (e.g. after --alpha), not an option.
+  static bool looks_numeric(const std::string& s) {
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    return end != s.c_str() && *end == '\0';
   }
   std::map<std::string, std::string> values_;
   std::vector<std::string> positional_;

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "cli/tool.hpp"
 #include "common/csv.hpp"
 #include "sim/aslip.hpp"
 
@@ -21,7 +22,8 @@ const char* kUsage =
     "      status,dx,y1,xd1,t_touchdown,t_stance,t_apex per row\n"
     "  aslip trajectory --y Y --xd XD --alpha A --dL D [--hops K] [--dt DT]\n"
     "                   [--out FILE.csv] [--plot FILE.png]\n"
-    "      simulates K hops (default 1) with the same action, writes the dense trajectory\n";
+    "      simulates K hops (default 1) with the same action, writes the dense trajectory;\n"
+    "      exit 2 when a hop fails (the trajectory up to the failure is written)\n";
 
 int cmd_step(int argc, char** argv) {
   host::Args args(argc, argv, 2, {"threads"});
@@ -47,7 +49,7 @@ int cmd_step(int argc, char** argv) {
   return rc;
 }
 
-int write_plot(const std::string& csv, const std::string& png) {
+void write_plot(const std::string& csv, const std::string& png) {
   const std::string script = png + ".gp";
   {
     std::ofstream g(script);
@@ -71,11 +73,7 @@ int write_plot(const std::string& csv, const std::string& png) {
   const std::string cmd = "gnuplot '" + script + "'";
   const int rc = std::system(cmd.c_str());
   std::remove(script.c_str());
-  if (rc != 0) {
-    std::cerr << "aslip trajectory: gnuplot failed (is gnuplot installed?)\n";
-    return 1;
-  }
-  return 0;
+  if (rc != 0) throw host::JobError("trajectory: gnuplot failed (is gnuplot installed?)");
 }
 
 int cmd_trajectory(int argc, char** argv) {
@@ -84,13 +82,13 @@ int cmd_trajectory(int argc, char** argv) {
   const double alpha = args.required_number("alpha"), dL = args.required_number("dL");
   const long hops = args.integer("hops", 1, 1, 1000);
   const double dt = args.number("dt", 0.01);
-  if (!(dt > 0)) throw std::runtime_error("--dt must be positive");
+  if (!(dt > 0)) throw host::UsageError("--dt must be positive");
   std::string out = args.str("out");
   if (out.empty() && args.has("plot")) out = args.str("plot") + ".csv";
   std::ofstream file;
   if (!out.empty()) {
     file.open(out);
-    if (!file) throw std::runtime_error("cannot write " + out);
+    if (!file) throw host::JobError("trajectory: cannot write " + out);
   }
   std::ostream& os = out.empty() ? std::cout : file;
   os << "t,phase,hop,x,y,xd,yd,foot_x,foot_y,leg_length,leg_force,status,event\n";
@@ -119,7 +117,7 @@ int cmd_trajectory(int argc, char** argv) {
     }
     if (r.status != sim::StepStatus::valid) {
       std::cerr << "aslip trajectory: hop " << hop << " failed: " << sim::to_string(r.status) << '\n';
-      rc = 2;
+      rc = host::kExitFailed;
       break;
     }
     x += r.dx;
@@ -130,7 +128,7 @@ int cmd_trajectory(int argc, char** argv) {
   os.flush();
   if (args.has("plot")) {
     file.close();
-    if (write_plot(out, args.str("plot")) != 0) return 1;
+    write_plot(out, args.str("plot"));
     std::cerr << "aslip trajectory: wrote " << out << " and " << args.str("plot") << '\n';
   }
   return rc;
@@ -139,22 +137,11 @@ int cmd_trajectory(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return 64;
-  }
-  const std::string cmd = argv[1];
-  try {
+  return host::run_tool("aslip", kUsage, argc, argv, [&] {
+    if (argc < 2) throw host::UsageError("a command is needed: step or trajectory");
+    const std::string cmd = argv[1];
     if (cmd == "step") return cmd_step(argc, argv);
     if (cmd == "trajectory") return cmd_trajectory(argc, argv);
-    if (cmd == "--help" || cmd == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    std::cerr << "aslip: unknown command '" << cmd << "'\n" << kUsage;
-    return 64;
-  } catch (const std::exception& e) {
-    std::cerr << "aslip " << cmd << ": " << e.what() << '\n';
-    return 64;
-  }
+    throw host::UsageError("unknown command '" + cmd + "' (step or trajectory)");
+  });
 }

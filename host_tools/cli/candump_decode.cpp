@@ -3,39 +3,42 @@
 //   candump_decode LOG [--print] [--json FILE] [--min-ok N]
 // --print writes every protocol frame decoded (signal names as in the DBC). Exit 0 when the
 // log parsed, has no unparsable line, and ApexState and PlannedAction each decoded >= N
-// times (default 1); 1 otherwise; 2 on usage errors.
+// times (default 1); 2 when too few decoded; 66 when the log cannot be read or has a line
+// that is not candump -L format (the summary is printed first).
 #include <cstdio>
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "cli/tool.hpp"
 #include "hil/candump.hpp"
 
+namespace {
+const char* kUsage =
+    "usage: candump_decode LOG [--print] [--json FILE] [--min-ok N (1)]\n"
+    "Decodes a candump -L log; PASS (exit 0) when ApexState and PlannedAction each decoded at\n"
+    "least N times, FAIL (exit 2) when fewer, exit 66 when a line is not candump -L format.\n";
+}
+
 int main(int argc, char** argv) {
-  try {
-    fmp::host::Args args(argc, argv, 1, {"json", "min-ok"}, {"print", "help"});
-    if (args.has("help") || args.positional().size() != 1) {
-      std::cerr << "usage: candump_decode LOG [--print] [--json FILE] [--min-ok N]\n";
-      return 2;
-    }
+  return fmp::host::run_tool("candump_decode", kUsage, argc, argv, [&] {
+    fmp::host::Args args(argc, argv, 1, {"json", "min-ok"}, {"print"}, 1);
+    if (args.positional().size() != 1) throw fmp::host::UsageError("the log file is missing");
+    const auto min_ok = static_cast<std::uint64_t>(args.integer("min-ok", 1, 0, 1000000000L));
+    const std::string& log = args.positional()[0];
     fmp::hil::CandumpSummary s;
-    if (!fmp::hil::decode_candump(args.positional()[0], s, args.has("print") ? stdout : nullptr)) {
-      std::cerr << "candump_decode: cannot read " << args.positional()[0] << '\n';
-      return 2;
-    }
+    if (!fmp::hil::decode_candump(log, s, args.has("print") ? stdout : nullptr))
+      throw fmp::host::InputError("cannot read " + log);
     fmp::hil::print_candump_summary(s, args.has("print") ? stderr : stdout);
     if (args.has("json")) {
       std::FILE* f = std::fopen(args.str("json").c_str(), "w");
-      if (f) {
-        std::fprintf(f, "%s\n", fmp::hil::candump_summary_json(s).c_str());
-        std::fclose(f);
-      }
+      const bool written = f != nullptr && std::fprintf(f, "%s\n", fmp::hil::candump_summary_json(s).c_str()) > 0;
+      if (f != nullptr && std::fclose(f) != 0) throw fmp::host::JobError("cannot write " + args.str("json"));
+      if (!written) throw fmp::host::JobError("cannot write " + args.str("json"));
     }
-    const auto min_ok = static_cast<std::uint64_t>(args.integer("min-ok", 1, 0, 1000000000L));
     const bool pass = s.unparsed == 0 && s.ok[0] >= min_ok && s.ok[1] >= min_ok;
     std::fprintf(args.has("print") ? stderr : stdout, "candump: %s\n", pass ? "PASS" : "FAIL");
-    return pass ? 0 : 1;
-  } catch (const std::exception& e) {
-    std::cerr << "candump_decode: " << e.what() << '\n';
-    return 2;
-  }
+    if (s.unparsed > 0)
+      throw fmp::host::InputError(log + ": " + std::to_string(s.unparsed) + " line(s) are not candump -L format");
+    return pass ? fmp::host::kExitOk : fmp::host::kExitFailed;
+  });
 }

@@ -8,27 +8,31 @@
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "cli/tool.hpp"
 #include "eval/report.hpp"
 #include "eval/run.hpp"
 
 using namespace fmp;
 
+namespace {
+const char* kUsage =
+    "usage: evaluate [--tasks T (1000)] [--seed S (1)] [--solver sqp|ipopt|both (sqp)]\n"
+    "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
+    "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--ipopt-print-level L]\n"
+    "                [--quiet]\n"
+    "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n";
+}
+
 int main(int argc, char** argv) {
-  try {
+  return host::run_tool("evaluate", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level"},
-                    {"help", "quiet"});
-    if (args.has("help")) {
-      std::cout << "usage: evaluate [--tasks T (1000)] [--seed S (1)] [--solver sqp|ipopt|both (sqp)]\n"
-                   "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
-                   "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--quiet]\n";
-      return 0;
-    }
+                    {"quiet"});
     eval::EvalConfig cfg;
     cfg.tasks = static_cast<std::size_t>(args.integer("tasks", 1000, 1, 10000000));
     cfg.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 0x7fffffffffffffffL));
     cfg.epsilon = args.number("epsilon", cfg.epsilon);
-    if (!(cfg.epsilon >= -1 && cfg.epsilon <= 1)) throw std::runtime_error("--epsilon must be within [-1, 1]");
+    if (!(cfg.epsilon >= -1 && cfg.epsilon <= 1)) throw host::UsageError("--epsilon must be within [-1, 1]");
     cfg.threads = static_cast<unsigned>(args.integer("threads", 2, 0, 256));
     cfg.ipopt.max_cpu_time = args.number("ipopt-max-cpu", 0);
     cfg.ipopt.print_level = static_cast<int>(args.integer("ipopt-print-level", 0, 0, 12));
@@ -40,15 +44,17 @@ int main(int argc, char** argv) {
     else if (solver == "both")
       cfg.solvers = {eval::SolverKind::sqp, eval::SolverKind::ipopt};
     else
-      throw std::runtime_error("--solver must be 'sqp', 'ipopt' or 'both'");
+      throw host::UsageError("--solver must be 'sqp', 'ipopt' or 'both'");
     for (auto s : cfg.solvers)
       if (s == eval::SolverKind::ipopt && !eval::ipopt_available())
-        throw std::runtime_error("this build has no Ipopt (FMP_WITH_IPOPT=OFF or Ipopt not found); use --solver sqp");
+        throw host::UsageError("this build has no Ipopt (FMP_WITH_IPOPT=OFF or Ipopt not found); use --solver sqp");
     const std::string plot = args.str("plot", "on");
-    if (plot != "on" && plot != "off") throw std::runtime_error("--plot must be 'on' or 'off'");
+    if (plot != "on" && plot != "off") throw host::UsageError("--plot must be 'on' or 'off'");
     const bool quiet = args.has("quiet");
     const std::string out = args.str("out", "eval");
-    std::filesystem::create_directories(out);
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw host::JobError("--out " + out + ": " + ec.message());
 
     if (!quiet) {
       std::cerr << "evaluate: " << cfg.tasks << " tasks x " << cfg.cells.size() << " cells, solver " << solver
@@ -63,7 +69,7 @@ int main(int argc, char** argv) {
     const std::string tables = eval::tables_markdown(run);
     {
       std::ofstream f(out + "/table1.md");
-      if (!f) throw std::runtime_error("cannot write " + out + "/table1.md");
+      if (!f) throw host::JobError("cannot write " + out + "/table1.md");
       f << tables;
     }
     eval::write_tasks_csv(run, out + "/tasks.csv");
@@ -85,9 +91,6 @@ int main(int argc, char** argv) {
       }
     }
     std::cout << "results in " << out << "/ (table1.md, tasks.csv, summary.json)\n";
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate: " << e.what() << '\n';
-    return 64;
-  }
+    return host::kExitOk;
+  });
 }

@@ -6,42 +6,52 @@
 //             [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]
 //             [--junk-protocol-pct P]
 //             [--horizon N] [--csv FILE] [--json FILE] [--no-stop] [--verbose]
-// Prints the summary; exit 0 after a completed run (the test scripts judge the numbers),
-// 2 on a bus or usage error, 3 when a lockstep node stopped acknowledging the bus clock. See host_tools/hil/plant.hpp for the clocks and definitions.
+// Prints the summary; exit 0 after a completed run (the test scripts judge the numbers), 2 on a
+// bus error or when a lockstep node stopped acknowledging the bus clock, 64 on a usage error.
+// See host_tools/hil/plant.hpp for the clocks and definitions.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "cli/args.hpp"
+#include "cli/tool.hpp"
 #include "hil/plant.hpp"
 
+namespace {
+const char* kUsage =
+    "usage: hil_plant [--iface vcan0] [--steps N] [--clock lockstep|realtime] [--timeout-ms T]\n"
+    "                 [--leg-length-m L] [--seed S] [--goal-every K] [--goal-box ymin,ymax,xdmin,xdmax]\n"
+    "                 [--y0 Y] [--xd0 XD] [--noise-y SD] [--noise-xd SD] [--push STEP:DXD[,STEP:DXD...]]\n"
+    "                 [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]\n"
+    "                 [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]\n"
+    "                 [--junk-protocol-pct P] [--horizon N] [--track-last K] [--csv FILE] [--json FILE]\n"
+    "                 [--no-stop] [--verbose]\n"
+    "The aSLIP plant on a CAN bus against planner_node; host_tools/hil/plant.hpp defines the options.\n";
+}
+
 int main(int argc, char** argv) {
-  try {
+  return fmp::host::run_tool("hil_plant", kUsage, argc, argv, [&] {
     fmp::host::Args args(argc, argv, 1,
                          {"iface", "steps", "clock", "timeout-ms", "leg-length-m", "seed", "goal-every", "goal-box",
                           "noise-y", "noise-xd", "push", "drop-pct", "corrupt-pct", "duplicate-pct", "delay-pct",
                           "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last", "delay-frames", "period-ms",
                           "deadline-ms", "junk-per-step", "junk-protocol-pct"},
-                         {"no-stop", "verbose", "help"});
-    if (args.has("help")) {
-      std::cout << "see the header of host_tools/cli/hil_plant.cpp\n";
-      return 0;
-    }
+                         {"no-stop", "verbose"});
     fmp::hil::PlantConfig c;
     c.iface = args.str("iface", c.iface);
     c.steps = args.integer("steps", 1000, 1, 10000000);
     const std::string clock = args.str("clock", "lockstep");
-    if (clock != "lockstep" && clock != "realtime") throw std::runtime_error("--clock must be lockstep or realtime");
+    if (clock != "lockstep" && clock != "realtime") throw fmp::host::UsageError("--clock must be lockstep or realtime");
     c.lockstep = clock == "lockstep";
     c.lockstep_timeout_ms = args.number("timeout-ms", c.lockstep_timeout_ms);
     c.leg_length_m = args.number("leg-length-m", c.leg_length_m);
-    if (!(c.leg_length_m > 0)) throw std::runtime_error("--leg-length-m must be positive");
+    if (!(c.leg_length_m > 0)) throw fmp::host::UsageError("--leg-length-m must be positive");
     c.seed = static_cast<unsigned>(args.integer("seed", 1, 0, 4294967295L));
     c.goal_every = args.integer("goal-every", c.goal_every, 1, 1000000);
     if (args.has("goal-box")) {
       double v[4];
       if (std::sscanf(args.str("goal-box").c_str(), "%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3]) != 4)
-        throw std::runtime_error("--goal-box needs ymin,ymax,xdmin,xdmax");
+        throw fmp::host::UsageError("--goal-box needs ymin,ymax,xdmin,xdmax");
       c.goal_y_min = v[0], c.goal_y_max = v[1], c.goal_xd_min = v[2], c.goal_xd_max = v[3];
     }
     c.y0 = args.number("y0", c.y0);
@@ -54,7 +64,7 @@ int main(int argc, char** argv) {
       while (std::getline(ss, item, ',')) {
         long step = 0;
         double dxd = 0;
-        if (std::sscanf(item.c_str(), "%ld:%lf", &step, &dxd) != 2) throw std::runtime_error("--push needs STEP:DXD");
+        if (std::sscanf(item.c_str(), "%ld:%lf", &step, &dxd) != 2) throw fmp::host::UsageError("--push needs STEP:DXD");
         c.pushes.emplace_back(step, dxd);
       }
     }
@@ -67,16 +77,16 @@ int main(int argc, char** argv) {
     c.lockstep_period_ms = args.integer("period-ms", c.lockstep_period_ms, 1, 100000);
     c.lockstep_deadline_ms = args.integer("deadline-ms", c.lockstep_deadline_ms, 1, 100000);
     if (c.lockstep_deadline_ms >= c.lockstep_period_ms)
-      throw std::runtime_error("--deadline-ms must be shorter than --period-ms");
+      throw fmp::host::UsageError("--deadline-ms must be shorter than --period-ms");
     c.junk_per_step = args.integer("junk-per-step", 0, 0, 100000);
     c.junk_protocol_pct = args.number("junk-protocol-pct", 0);
     if (!c.lockstep && (args.has("junk-per-step") || args.has("period-ms") || args.has("deadline-ms") ||
                         args.has("delay-frames")))
-      throw std::runtime_error("--junk-per-step, --period-ms, --deadline-ms and --delay-frames are lockstep options");
+      throw fmp::host::UsageError("--junk-per-step, --period-ms, --deadline-ms and --delay-frames are lockstep options");
     for (double pct : {c.faults.drop_pct, c.faults.corrupt_pct, c.faults.duplicate_pct, c.faults.delay_pct, c.junk_protocol_pct})
-      if (!(pct >= 0 && pct <= 100)) throw std::runtime_error("fault and junk percentages must be within [0, 100]");
+      if (!(pct >= 0 && pct <= 100)) throw fmp::host::UsageError("fault and junk percentages must be within [0, 100]");
     if (c.faults.drop_pct + c.faults.corrupt_pct + c.faults.duplicate_pct + c.faults.delay_pct > 100)
-      throw std::runtime_error("the fault percentages add up to more than 100");
+      throw fmp::host::UsageError("the fault percentages add up to more than 100");
     c.horizon = static_cast<int>(args.integer("horizon", 0, 0, 15));
     c.track_last = static_cast<int>(args.integer("track-last", 3, 1, 1000));
     c.csv_path = args.str("csv");
@@ -84,13 +94,10 @@ int main(int argc, char** argv) {
     c.stop_node = !args.has("no-stop");
     c.verbose = args.has("verbose");
     fmp::hil::PlantSummary s;
-    const int rc = fmp::hil::run_plant(c, s);
-    if (rc == 2) return rc;
+    const int rc = fmp::hil::run_plant(c, s);  // 0 completed, 2 bus error, 3 lockstep node silent
+    if (rc == 2) return fmp::host::kExitFailed;
     fmp::hil::print_summary(s, stdout);
     std::printf("plant-json: %s\n", fmp::hil::summary_json(c, s).c_str());
-    return rc;
-  } catch (const std::exception& e) {
-    std::cerr << "hil_plant: " << e.what() << '\n';
-    return 2;
-  }
+    return rc == 0 ? fmp::host::kExitOk : fmp::host::kExitFailed;
+  });
 }

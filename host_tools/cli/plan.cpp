@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "cli/tool.hpp"
 #include "common/csv.hpp"
 #include "planning/planning.hpp"
 
@@ -13,16 +14,16 @@ template <typename Scalar>
 int run(const host::Args& args, int horizon, unsigned threads) {
   PlannerSettings<Scalar> s;
   const std::string obj = args.str("objective", "state"), margin = args.str("margin", "on");
-  if (obj != "state" && obj != "none") throw std::runtime_error("--objective must be 'state' or 'none'");
-  if (margin != "on" && margin != "off") throw std::runtime_error("--margin must be 'on' or 'off'");
+  if (obj != "state" && obj != "none") throw host::UsageError("--objective must be 'state' or 'none'");
+  if (margin != "on" && margin != "off") throw host::UsageError("--margin must be 'on' or 'off'");
   s.objective = obj == "state" ? PlannerObjective::state : PlannerObjective::none;
   s.margin_constraints = margin == "on";
   s.epsilon = Scalar(args.number("epsilon", double(s.epsilon)));
   s.sqp.max_iter = static_cast<int>(args.integer("max-iter", s.sqp.max_iter, 1, 100000));
   const std::string hess = args.str("hessian", s.sqp.hessian == SqpHessian::exact ? "exact" : "bfgs");
-  if (hess != "exact" && hess != "bfgs") throw std::runtime_error("--hessian must be 'exact' or 'bfgs'");
+  if (hess != "exact" && hess != "bfgs") throw host::UsageError("--hessian must be 'exact' or 'bfgs'");
   s.sqp.hessian = hess == "exact" ? SqpHessian::exact : SqpHessian::bfgs;
-  if (validate(s) != Status::solved) throw std::runtime_error("invalid settings (is --epsilon within [-1, 1]?)");
+  if (validate(s) != Status::solved) throw host::UsageError("invalid settings (is --epsilon within [-1, 1]?)");
   return host::run_csv_filter(std::cin, std::cout, std::cerr, "plan", {"y0", "xd0", "yg", "xdg"},
                               host::plan_csv_header(horizon),
                               [&](const std::vector<double>& r) {
@@ -31,24 +32,20 @@ int run(const host::Args& args, int horizon, unsigned threads) {
                               threads);
 }
 
+const char* kUsage =
+    "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
+    "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
+    "            < tasks.csv\n"
+    "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row.\n";
+
 int main(int argc, char** argv) {
-  try {
-    host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads"},
-                    {"help"});
-    if (args.has("help")) {
-      std::cout << "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
-                   "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
-                   "            < tasks.csv\n";
-      return 0;
-    }
+  return host::run_tool("plan", kUsage, argc, argv, [&] {
+    host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads"});
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));
     const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
     const std::string prec = args.str("precision", "double");
     if (prec == "double") return run<double>(args, horizon, threads);
     if (prec == "float") return run<float>(args, horizon, threads);
-    throw std::runtime_error("--precision must be 'double' or 'float'");
-  } catch (const std::exception& e) {
-    std::cerr << "plan: " << e.what() << '\n';
-    return 64;
-  }
+    throw host::UsageError("--precision must be 'double' or 'float'");
+  });
 }

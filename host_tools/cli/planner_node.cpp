@@ -13,7 +13,9 @@
 // whenever the plant advances the clock, after any answer due by then, and the plant takes
 // it as the acknowledgement that every frame before that clock frame has been handled. Stops on SIGTERM/SIGINT,
 // after --duration-s (0: no limit), or when the plant sends ApexState Mode = stopped; prints
-// the node's counters. Exit 0 on a clean stop, 1 on send failures, 2 on bus/usage errors.
+// the node's counters. Exit 0 on a clean stop, 2 on bus errors, send failures or an unwritable
+// --summary, 64 on usage errors.
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +23,7 @@
 #include <memory>
 
 #include "cli/args.hpp"
+#include "cli/tool.hpp"
 #include "fmp/node.hpp"
 #include "fmp/platform/socketcan.hpp"
 
@@ -90,7 +93,7 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   static PlannerNode<Scalar, N> node;  // static storage: the node is large and lives for the run
   if (node.setup(cfg) != Status::solved) {
     std::fprintf(stderr, "planner_node: invalid settings\n");
-    return 2;
+    return host::kExitUsage;
   }
   SocketCan bus;
   fmp::platform::SocketCanOptions opt;
@@ -109,7 +112,7 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   if (os != CanIoStatus::ok) {
     std::fprintf(stderr, "planner_node: cannot open %s: %s (%s)\n", o.iface.c_str(), fmp::platform::to_string(os),
                  std::strerror(bus.last_errno()));
-    return 2;
+    return host::kExitFailed;
   }
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -126,7 +129,7 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
       if (bus.send(out, 5) != CanIoStatus::ok) ++send_fail;
     }
   };
-  int rc = 0;
+  int rc = host::kExitOk;
   while (!g_stop) {
     if (o.duration_s > 0 && static_cast<double>(SocketCan::monotonic_us() - t0) > o.duration_s * 1e6) break;
     if (o.exit_on_stop && node.counters().stopped > 0) break;
@@ -142,7 +145,7 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
     } else if (st != CanIoStatus::timeout && st != CanIoStatus::unsupported_frame) {
       std::fprintf(stderr, "planner_node: receive: %s (%s)\n", fmp::platform::to_string(st),
                    std::strerror(bus.last_errno()));
-      rc = 2;
+      rc = host::kExitFailed;
       break;
     }
     node.tick(clock);
@@ -151,7 +154,11 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   const double secs = static_cast<double>(SocketCan::monotonic_us() - t0) * 1e-6;
   print_counters(node.counters(), stdout, sends, send_fail, bus_errors, bus.rx_dropped(), secs);
   if (!o.summary.empty()) {
-    if (std::FILE* f = std::fopen(o.summary.c_str(), "w")) {
+    std::FILE* f = std::fopen(o.summary.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "planner_node: cannot write --summary %s: %s\n", o.summary.c_str(), std::strerror(errno));
+      rc = host::kExitFailed;
+    } else {
       const NodeCounters& c = node.counters();
       auto rx = [&](const char* name, const RxCounters& r) {
         std::fprintf(f, "\"%s\": {\"accepted\": %u, \"rejected\": %u, \"wrong_length\": %u, \"crc\": %u, "
@@ -181,7 +188,7 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
       std::fclose(f);
     }
   }
-  if (rc == 0 && send_fail > 0) rc = 1;
+  if (send_fail > 0) rc = host::kExitFailed;
   return rc;
 }
 
@@ -189,7 +196,7 @@ template <typename Scalar>
 int run_scalar(const host::Args& args, const Options& o) {
   NodeConfig<Scalar> cfg;
   const std::string margin = args.str("margin", "on");
-  if (margin != "on" && margin != "off") throw std::runtime_error("--margin must be on or off");
+  if (margin != "on" && margin != "off") throw host::UsageError("--margin must be on or off");
   cfg.planner.margin_constraints = margin == "on";
   cfg.planner.epsilon = Scalar(args.number("epsilon", double(cfg.planner.epsilon)));
   cfg.planner.sqp.max_iter = static_cast<int>(args.integer("max-iter", cfg.planner.sqp.max_iter, 1, 100000));
@@ -198,41 +205,46 @@ int run_scalar(const host::Args& args, const Options& o) {
   cfg.missing_state_timeout_us = static_cast<std::uint64_t>(args.integer("missing-timeout-ms", 0, 0, 100000)) * 1000u;
   cfg.heartbeat_period_us = static_cast<std::uint64_t>(args.integer("heartbeat-ms", 100, 0, 100000)) * 1000u;
   if (o.plant_clock) {
-    if (args.has("heartbeat-ms")) throw std::runtime_error("--heartbeat-ms does not apply to --clock plant");
+    if (args.has("heartbeat-ms")) throw host::UsageError("--heartbeat-ms does not apply to --clock plant");
     cfg.heartbeat_period_us = 1;  // one heartbeat per advance of the bus time: the acknowledgement
   }
-  if (validate(cfg) != Status::solved) throw std::runtime_error("invalid settings (is --epsilon within [-1, 1]?)");
+  if (validate(cfg) != Status::solved) throw host::UsageError("invalid settings (is --epsilon within [-1, 1]?)");
   const int h = static_cast<int>(args.integer("horizon", 4, 3, 4));
   return h == 3 ? run<Scalar, 3>(cfg, o) : run<Scalar, 4>(cfg, o);
 }
 
+
+
+const char* kUsage =
+    "usage: planner_node [--iface vcan0] [--horizon 3|4] [--margin on|off] [--epsilon E]\n"
+    "                    [--budget-us B] [--deadline-us D] [--missing-timeout-ms M]\n"
+    "                    [--heartbeat-ms H] [--max-iter K] [--precision double|float]\n"
+    "                    [--duration-s S] [--no-exit-on-stop] [--no-filter] [--summary FILE]\n"
+    "                    [--clock wall|plant]\n"
+    "The firmware planner node (fmp/node.hpp) on SocketCAN; the header of host_tools/cli/planner_node.cpp\n"
+    "describes the clocks and when it stops.\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return host::run_tool("planner_node", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"iface", "horizon", "margin", "epsilon", "budget-us", "deadline-us", "missing-timeout-ms",
                      "heartbeat-ms", "max-iter", "precision", "duration-s", "summary", "clock"},
-                    {"no-exit-on-stop", "no-filter", "help"});
-    if (args.has("help")) {
-      std::cout << "see the header of host_tools/cli/planner_node.cpp\n";
-      return 0;
-    }
+                    {"no-exit-on-stop", "no-filter"});
     Options o;
     o.iface = args.str("iface", "vcan0");
     o.duration_s = args.number("duration-s", 0);
+    if (!(o.duration_s >= 0)) throw host::UsageError("--duration-s must be >= 0 (0: no limit)");
     o.exit_on_stop = !args.has("no-exit-on-stop");
     o.filter = !args.has("no-filter");
     o.summary = args.str("summary");
     const std::string clock = args.str("clock", "wall");
-    if (clock != "wall" && clock != "plant") throw std::runtime_error("--clock must be wall or plant");
+    if (clock != "wall" && clock != "plant") throw host::UsageError("--clock must be wall or plant");
     o.plant_clock = clock == "plant";
     const std::string prec = args.str("precision", "double");
     if (prec == "double") return run_scalar<double>(args, o);
     if (prec == "float") return run_scalar<float>(args, o);
-    throw std::runtime_error("--precision must be double or float");
-  } catch (const std::exception& e) {
-    std::cerr << "planner_node: " << e.what() << '\n';
-    return 2;
-  }
+    throw host::UsageError("--precision must be double or float");
+  });
 }

@@ -1,0 +1,225 @@
+#!/usr/bin/env python3
+"""The command-line tools' contract (README, "Exit codes"), checked for one tool.
+
+usage: test_tool_contract.py BIN_DIR VERSION SOURCE_DIR TOOL
+
+Every tool: --help and --version exit 0 on stdout; an unknown option, a value given to a
+flag, a repeated option and a stray argument exit 64 naming the culprit. Then the tool's own
+rows of the table: success, a bad data row (after every earlier row has been written), an
+unreadable or malformed input file (66), a failed job (2). Exit 70 (internal error) cannot be
+provoked from outside; tests/cli/test_tool.cpp checks it on run_tool itself.
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BIN, VERSION, SOURCE, TOOL = sys.argv[1:5]
+del sys.argv[1:5]
+EXIT_OK, EXIT_BAD_ROW, EXIT_FAILED, EXIT_USAGE, EXIT_BAD_INPUT = 0, 1, 2, 64, 66
+
+
+def run(args, stdin=""):
+    return subprocess.run([os.path.join(BIN, TOOL.split()[0])] + TOOL.split()[1:] + args, input=stdin,
+                          capture_output=True, text=True, timeout=300)
+
+
+# Per tool: an option that takes a value (and a valid value), a flag, arguments that succeed,
+# and whether the tool takes positional arguments.
+TOOLS = {
+    "aslip step": dict(option=("--threads", "1"), flag=None, ok=[], positional=False),
+    "aslip trajectory": dict(option=("--hops", "1"), flag=None,
+                             ok=["--y", "1.05", "--xd", "0.3", "--alpha", "0.1", "--dL", "0.04"], positional=False),
+    "plan": dict(option=("--horizon", "4"), flag=None, ok=[], positional=False),
+    "build_models": dict(option=("--seed", "1"), flag="--quiet", ok=None, positional=False),
+    "evaluate": dict(option=("--tasks", "1"), flag="--quiet", ok=None, positional=False),
+    "qp_solve": dict(option=None, flag=None, ok=None, positional=True),
+    "candump_decode": dict(option=("--min-ok", "0"), flag="--print", ok=None, positional=True),
+    "planner_node": dict(option=("--horizon", "4"), flag="--no-filter", ok=None, positional=False),
+    "hil_plant": dict(option=("--steps", "1"), flag="--verbose", ok=None, positional=False),
+}
+SPEC = TOOLS[TOOL]
+NAME = TOOL.split()[0]
+
+
+class Common(unittest.TestCase):
+    def test_help(self):
+        r = run(["--help"])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertTrue(r.stdout.startswith("usage:"), r.stdout)
+
+    def test_version(self):
+        r = run(["--version"])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertEqual(r.stdout, f"{NAME} (fmp {VERSION})\n")
+
+    def test_unknown_option(self):
+        r = run(["--no-such-option", "1"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("--no-such-option", r.stderr)
+        self.assertTrue(r.stderr.startswith(NAME + ": "), r.stderr)
+
+    def test_single_dash_option(self):
+        r = run(["-x"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("-x", r.stderr)
+
+    def test_help_with_a_value(self):
+        r = run(["--help=yes"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+
+    def test_flag_with_a_value(self):
+        if SPEC["flag"] is None:
+            self.skipTest("the tool has no flag")
+        r = run([SPEC["flag"] + "=1"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("takes no value", r.stderr)
+
+    def test_option_given_twice(self):
+        if SPEC["option"] is None:
+            self.skipTest("the tool has no option")
+        name, value = SPEC["option"]
+        r = run([name, value, f"{name}={value}"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("twice", r.stderr)
+
+    def test_option_without_its_value(self):
+        if SPEC["option"] is None:
+            self.skipTest("the tool has no option")
+        r = run([SPEC["option"][0]])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("needs a value", r.stderr)
+
+    def test_stray_argument(self):
+        if SPEC["positional"]:
+            self.skipTest("the tool takes positional arguments (tested below)")
+        r = run(["stray"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("stray", r.stderr)
+
+
+GOOD_ROW = "1.05,0.3,0.1,0.04\n"
+BAD_ROW = "1.05,0.3,0.1,0.04\n1.05,x,0.1,0.04\n"
+
+
+class Specific(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory(prefix="fmp_contract_")
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def path(self, name, text=None):
+        p = os.path.join(self.dir, name)
+        if text is not None:
+            with open(p, "w") as f:
+                f.write(text)
+        return p
+
+    def check_csv_filter(self, good_rows, bad_rows):
+        r = run([], good_rows)
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertEqual(len(r.stdout.splitlines()), 2)  # header + one row
+        r = run([], bad_rows)
+        self.assertEqual(r.returncode, EXIT_BAD_ROW, r.stderr)
+        self.assertEqual(len(r.stdout.splitlines()), 2, "the good row before the bad one is written")
+        self.assertIn("line 2", r.stderr)
+
+    def test_tool_rows(self):
+        getattr(self, "rows_" + TOOL.replace(" ", "_"))()
+
+    def rows_aslip_step(self):
+        self.check_csv_filter(GOOD_ROW, BAD_ROW)
+
+    def rows_plan(self):
+        self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,nan,0.6\n")
+
+    def rows_aslip_trajectory(self):
+        r = run(SPEC["ok"])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertTrue(r.stdout.startswith("t,phase,hop,"))
+        r = run(["--y", "1.05", "--xd", "0.3", "--alpha", "0.1"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("--dL", r.stderr)
+        r = run(["--y", "0.5", "--xd", "0", "--alpha", "0", "--dL", "0"])  # no touchdown: the hop fails
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+        r = run(SPEC["ok"] + ["--out", "/proc/fmp_no_such_dir/t.csv"])
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+        self.assertIn("cannot write", r.stderr)
+
+    def rows_build_models(self):
+        out = self.path("models")
+        r = run(["--config", "tiny", "--samples", "1000", "--time-limit", "1", "--quiet", "--out", out])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "report.md")))
+        r = run(["--config", "huge"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("huge", r.stderr)
+        r = run(["--config", "tiny", "--out", "/proc/fmp_no_such_dir"])
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+        self.assertIn("--out", r.stderr)
+
+    def rows_evaluate(self):
+        out = self.path("eval")
+        r = run(["--tasks", "1", "--plot", "off", "--quiet", "--threads", "1", "--out", out])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertTrue(os.path.exists(os.path.join(out, "table1.md")))
+        r = run(["--solver", "cplex"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        r = run(["--tasks", "1", "--quiet", "--out", "/proc/fmp_no_such_dir"])
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+
+    def rows_qp_solve(self):
+        good = os.path.join(SOURCE, "tests", "data", "qp", "HS21.txt")
+        r = run([good])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        self.assertEqual(len(r.stdout.splitlines()), 2)
+        self.assertIn(",solved,", r.stdout)
+        r = run([])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        # An unreadable and a malformed file: each named on stderr, the good file still solved.
+        bad = self.path("bad.txt", "this is not a QP\n")
+        r = run([self.path("missing.txt"), good, bad])
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        self.assertIn("missing.txt", r.stderr)
+        self.assertIn("bad.txt", r.stderr)
+        self.assertIn(",solved,", r.stdout)
+
+    def rows_candump_decode(self):
+        empty = self.path("empty.log", "")
+        r = run([empty, "--min-ok", "0"])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr + r.stdout)
+        r = run([empty])  # the check (>= 1 ApexState and PlannedAction) fails
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr + r.stdout)
+        self.assertIn("FAIL", r.stdout)
+        r = run([self.path("missing.log")])
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        self.assertIn("missing.log", r.stderr)
+        r = run([self.path("garbage.log", "not a candump line\n"), "--min-ok", "0"])
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        r = run([])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        r = run([empty, empty])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        r = run([empty, "--min-ok", "0", "--json", "/proc/fmp_no_such_dir/s.json"])
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+
+    def rows_planner_node(self):
+        # No such interface (or no CAN in this kernel): the job cannot start.
+        r = run(["--iface", "fmpnosuch0", "--duration-s", "0.1"])
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+        self.assertIn("fmpnosuch0", r.stderr)
+        r = run(["--horizon", "5"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+
+    def rows_hil_plant(self):
+        r = run(["--iface", "fmpnosuch0", "--steps", "1"])
+        self.assertEqual(r.returncode, EXIT_FAILED, r.stderr + r.stdout)
+        r = run(["--period-ms", "5", "--deadline-ms", "5"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
