@@ -1,8 +1,9 @@
 // evaluate: the planning evaluation of spec §7 (paper Table I) with the true simulator as judge.
 //   evaluate [--tasks T] [--seed S] [--solver sqp|ipopt|both] [--epsilon E] [--threads K]
-//            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--quiet]
+//            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--closed-loop on|off] [--quiet]
 // Writes DIR/table1.md, DIR/tasks.csv, DIR/summary.json and DIR/fig5.png; prints the tables and
-// per-cell solve times (mean, median, 99th percentile).
+// per-cell solve times (mean, median, 99th percentile). --closed-loop also executes every task
+// hop by hop with a shrinking horizon (the closed-loop table of table1.md).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,14 +20,15 @@ const char* kUsage =
     "usage: evaluate [--tasks T (1000)] [--seed S (1)] [--solver sqp|ipopt|both (sqp)]\n"
     "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
     "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--ipopt-print-level L]\n"
-    "                [--quiet]\n"
+    "                [--closed-loop on|off (on)] [--quiet]\n"
     "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n";
 }
 
 int main(int argc, char** argv) {
   return host::run_tool("evaluate", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
-                    {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level"},
+                    {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level",
+                     "closed-loop"},
                     {"quiet"});
     eval::EvalConfig cfg;
     cfg.tasks = static_cast<std::size_t>(args.integer("tasks", 1000, 1, 10000000));
@@ -48,6 +50,9 @@ int main(int argc, char** argv) {
     for (auto s : cfg.solvers)
       if (s == eval::SolverKind::ipopt && !eval::ipopt_available())
         throw host::UsageError("this build has no Ipopt (FMP_WITH_IPOPT=OFF or Ipopt not found); use --solver sqp");
+    const std::string loop = args.str("closed-loop", "on");
+    if (loop != "on" && loop != "off") throw host::UsageError("--closed-loop must be 'on' or 'off'");
+    cfg.closed_loop = loop == "on";
     const std::string plot = args.str("plot", "on");
     if (plot != "on" && plot != "off") throw host::UsageError("--plot must be 'on' or 'off'");
     const bool quiet = args.has("quiet");

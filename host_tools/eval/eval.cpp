@@ -25,8 +25,12 @@ double uniform(std::uint64_t& state, double lo, double hi) { return lo + (hi - l
 }  // namespace
 
 Task draw_task(std::uint64_t seed, int id) {
-  std::uint64_t st = seed * 0xD1B54A32D192ED03ull + std::uint64_t(id) * 0x9E3779B97F4A7C15ull + 0x8CB92BA72F3D8DD7ull;
-  splitmix64(st);
+  // The stream's start is a hash of (seed, id). A start that is linear in id with splitmix's own
+  // increment would make task id + 2 begin where task id ends (its y0, xd0 = task id's goal).
+  std::uint64_t mixer = seed ^ 0x8CB92BA72F3D8DD7ull;
+  const std::uint64_t seed_key = splitmix64(mixer);
+  std::uint64_t id_state = seed_key + std::uint64_t(id) * 0xD1B54A32D192ED03ull;
+  std::uint64_t st = splitmix64(id_state);
   using B = sim::Box;
   Task t;
   t.id = id;
@@ -91,6 +95,66 @@ const char* to_string(Outcome o) {
 }
 
 double goal_norm(double dy, double dxd) { return std::sqrt(6.25 * dy * dy + 0.25 * dxd * dxd); }
+
+bool within_goal_tolerance(double y, double xd, double yg, double xdg) {
+  return std::abs(y - yg) <= kGoalToleranceY && std::abs(xd - xdg) <= kGoalToleranceXd;
+}
+
+const char* to_string(LoopOutcome o) {
+  switch (o) {
+    case LoopOutcome::not_run: return "";
+    case LoopOutcome::reached: return "reached";
+    case LoopOutcome::missed: return "missed";
+    case LoopOutcome::fell: return "fell";
+    case LoopOutcome::gave_up: return "gave_up";
+  }
+  return "unknown";
+}
+
+ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const sim::Params& params) {
+  const PlannerSettings<double> settings = cell_settings(c, epsilon);
+  ClosedLoop loop;
+  double y = t.y0, xd = t.xd0;
+  host::PlanRecord last;  // the last plan that solved
+  int last_hop = -1;      // the hop it was made at
+  for (int k = 0; k < c.horizon + kClosedLoopExtraHops; ++k) {
+    const bool due = k >= c.horizon;  // the goal was due at hop N: extra hops
+    if (due && within_goal_tolerance(y, xd, t.yg, t.xdg)) break;
+    const int left = due ? 1 : c.horizon - k;
+    const host::PlanRecord plan = host::plan_task<double>(left, settings, y, xd, t.yg, t.xdg);
+    double alpha = 0, dL = 0;
+    if (plan.status == Status::solved) {
+      alpha = plan.alpha[0];
+      dL = plan.dL[0];
+      last = plan;
+      last_hop = k;
+    } else if (last_hop >= 0 && k - last_hop < last.horizon) {
+      // As the planner node does: the next action of the last plan that solved.
+      alpha = last.alpha[std::size_t(k - last_hop)];
+      dL = last.dL[std::size_t(k - last_hop)];
+      ++loop.previous_plan_hops;
+    } else {
+      loop.outcome = due ? LoopOutcome::missed : LoopOutcome::gave_up;
+      break;
+    }
+    const sim::StepResult r = sim::step(params, y, xd, alpha, dL);
+    ++loop.hops;
+    loop.alpha.push_back(alpha);
+    loop.dL.push_back(dL);
+    if (r.status != sim::StepStatus::valid) {
+      loop.outcome = LoopOutcome::fell;
+      loop.fall_status = r.status;
+      break;
+    }
+    y = r.y1;
+    xd = r.xd1;
+  }
+  loop.y = y;
+  loop.xd = xd;
+  if (loop.outcome == LoopOutcome::not_run)
+    loop.outcome = within_goal_tolerance(y, xd, t.yg, t.xdg) ? LoopOutcome::reached : LoopOutcome::missed;
+  return loop;
+}
 
 Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg, const sim::Params& params) {
   Judgement j;
@@ -184,6 +248,15 @@ CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*
     ms.push_back(r->solve_us * 1e-3);
     iters.push_back(double(r->plan.iterations));
     if (std::isfinite(r->judgement.goal_error)) gerr.push_back(r->judgement.goal_error);
+    switch (r->loop.outcome) {
+      case LoopOutcome::not_run: break;
+      case LoopOutcome::reached: ++st.loop_reached; break;
+      case LoopOutcome::missed: ++st.loop_missed; break;
+      case LoopOutcome::fell: ++st.loop_fell; break;
+      case LoopOutcome::gave_up: ++st.loop_gave_up; break;
+    }
+    if (r->loop.outcome != LoopOutcome::not_run) ++st.loop_run;
+    st.loop_previous_plan_hops += r->loop.previous_plan_hops;
   }
   double sum = 0;
   for (double m : ms) sum += m;

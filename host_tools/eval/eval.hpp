@@ -8,6 +8,8 @@
 //             (s_n, a_n) fails in the simulator), valid solution; plus the stricter open-loop
 //             replay of a_0..a_{N-1} from s_0 and, when it succeeds, the goal error it reaches
 //             in the H-norm sqrt(d' H d), H = diag(6.25, 0.25) (the objective's weights)
+//   closed    the closed loop with a shrinking horizon (run_closed_loop): the plan is executed
+//             hop by hop in the simulator, replanned from the true apex each time
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -78,12 +80,44 @@ double goal_norm(double dy, double dxd);
 Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg,
                 const sim::Params& params = {});
 
+// The goal tolerance of the closed loop: a task is reached when the apex lands this close.
+inline constexpr double kGoalToleranceY = 0.01;
+inline constexpr double kGoalToleranceXd = 0.02;
+// Hops at horizon 1 allowed after the goal was due, when it was not reached at hop N.
+inline constexpr int kClosedLoopExtraHops = 2;
+
+bool within_goal_tolerance(double y, double xd, double yg, double xdg);
+
+// reached: within the goal tolerance at hop N or one of the extra hops; fell: a hop failed in
+// the simulator; gave_up: the planner declared the task infeasible before hop N; missed: the
+// hops ran out (or the planner gave up in the extra hops) away from the goal.
+enum class LoopOutcome : std::uint8_t { not_run = 0, reached = 1, missed = 2, fell = 3, gave_up = 4 };
+const char* to_string(LoopOutcome o);
+
+struct ClosedLoop {
+  LoopOutcome outcome = LoopOutcome::not_run;
+  int hops = 0;  // hops executed
+  int previous_plan_hops = 0;  // hops that executed the last solved plan's next action (replan failed)
+  sim::StepStatus fall_status = sim::StepStatus::valid;
+  double y = std::numeric_limits<double>::quiet_NaN();  // the last apex reached
+  double xd = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> alpha, dL;  // the actions executed, hop by hop
+};
+
+// Executes a task closed loop with the firmware SQP: at hop k (k = 0..N-1) it plans N - k hops
+// from the true apex, executes the first action in the simulator, and repeats; the goal is due
+// at hop N, then up to kClosedLoopExtraHops hops at horizon 1 follow while it is not reached.
+// When a replan fails, the hop executes the next action of the last plan that solved, as the
+// planner node's previous_plan fallback does; without one left the task is given up.
+ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const sim::Params& params = {});
+
 // One solve of one task in one cell by one solver.
 struct Result {
   host::PlanRecord plan;
   std::string solver_status;  // the solver's own status name
   Judgement judgement;
   double solve_us = 0;
+  ClosedLoop loop;  // SQP only, when the evaluation runs the closed loop
 };
 
 // Runs fn(i) for i in [0, n) on `threads` workers taking one index at a time (results go in
@@ -101,6 +135,9 @@ struct CellStats {
   double mean_ms = 0, median_ms = 0, p99_ms = 0;
   double median_iterations = 0;
   double median_goal_error = std::numeric_limits<double>::quiet_NaN();  // valid, replay ok
+  // Closed loop (tasks where it ran): outcomes.
+  int loop_run = 0, loop_reached = 0, loop_missed = 0, loop_fell = 0, loop_gave_up = 0;
+  int loop_previous_plan_hops = 0;
 };
 CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results);
 

@@ -52,6 +52,31 @@ std::string side_by_side_markdown(const EvalRun& run) {
   return os.str();
 }
 
+std::string closed_loop_markdown(const EvalRun& run) {
+  const int si = run.solver_slot(SolverKind::sqp);
+  if (si < 0 || !run.config.closed_loop) return "";
+  std::ostringstream os;
+  os << "### Closed loop, shrinking horizon (firmware SQP, double)\n\n"
+     << "Each task executed in the true simulator: plan N - k hops from the true apex at hop k, execute the "
+        "first action, replan. The goal is due at hop N (up to "
+     << kClosedLoopExtraHops << " more hops at horizon 1 if missed); reached = within |dy| <= " << kGoalToleranceY
+     << ", |dxd| <= " << kGoalToleranceXd
+     << "; gave up = declared infeasible before hop N with no planned action left; fell = a hop failed in the "
+        "simulator. A replan that fails executes the next action of the last plan that solved (the planner "
+        "node's previous_plan fallback): hops doing so are counted.\n\n";
+  os << "| cell | reached % | fell % | gave up % | missed % | open-loop valid % | previous-plan hops |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const CellStats& st : run.stats(std::size_t(si))) {
+    const double n = st.loop_run > 0 ? st.loop_run : 1;
+    const double tasks = st.tasks > 0 ? st.tasks : 1;
+    os << "| " << cell_name(st.cell) << " | " << fmt("%.1f", 100.0 * st.loop_reached / n) << " | "
+       << fmt("%.1f", 100.0 * st.loop_fell / n) << " | " << fmt("%.1f", 100.0 * st.loop_gave_up / n) << " | "
+       << fmt("%.1f", 100.0 * st.loop_missed / n) << " | " << fmt("%.1f", 100.0 * st.valid / tasks) << " | "
+       << st.loop_previous_plan_hops << " |\n";
+  }
+  return os.str();
+}
+
 std::string tables_markdown(const EvalRun& run) {
   std::ostringstream os;
   os << "# Table I: footstep planning on " << run.tasks.size() << " random tasks (seed " << run.config.seed
@@ -64,6 +89,8 @@ std::string tables_markdown(const EvalRun& run) {
   for (std::size_t s = 0; s < run.config.solvers.size(); ++s)
     os << table1_markdown(run.stats(s), solver_title(run.config.solvers[s])) << "\n";
   os << side_by_side_markdown(run);
+  const std::string loop = closed_loop_markdown(run);
+  if (!loop.empty()) os << "\n" << loop;
   return os.str();
 }
 
@@ -91,7 +118,7 @@ void write_tasks_csv(const EvalRun& run, const std::string& path) {
   std::ofstream f = open_out(path);
   f << "task,y0,xd0,yg,xdg,cell,horizon,objective,margin,solver,status,solver_status,outcome,pair_fail_step,"
        "pair_fail_status,replay,replay_fail_step,replay_fail_status,replay_y,replay_xd,goal_error,iterations,"
-       "solve_us,min_margin,max_violation,objective_value\n";
+       "solve_us,min_margin,max_violation,objective_value,loop_outcome,loop_hops,loop_previous_plan_hops,loop_fall_status,loop_y,loop_xd\n";
   for (std::size_t t = 0; t < run.tasks.size(); ++t) {
     const Task& k = run.tasks[t];
     for (std::size_t c = 0; c < run.config.cells.size(); ++c) {
@@ -110,7 +137,12 @@ void write_tasks_csv(const EvalRun& run, const std::string& path) {
           << (j.replay_ok ? fmt("%.9g", j.replay_y) : "") << ',' << (j.replay_ok ? fmt("%.9g", j.replay_xd) : "")
           << ',' << (std::isfinite(j.goal_error) ? fmt("%.9g", j.goal_error) : "") << ',' << r.plan.iterations
           << ',' << fmt("%.1f", r.solve_us) << ',' << fmt("%.9g", r.plan.min_margin) << ','
-          << fmt("%.3g", r.plan.max_violation) << ',' << fmt("%.9g", r.plan.objective) << '\n';
+          << fmt("%.3g", r.plan.max_violation) << ',' << fmt("%.9g", r.plan.objective) << ',';
+        const bool ran = r.loop.outcome != LoopOutcome::not_run;
+        f << to_string(r.loop.outcome) << ',' << (ran ? std::to_string(r.loop.hops) : "") << ','
+          << (ran ? std::to_string(r.loop.previous_plan_hops) : "") << ','
+          << (r.loop.outcome == LoopOutcome::fell ? sim::to_string(r.loop.fall_status) : "") << ','
+          << (ran ? fmt("%.9g", r.loop.y) : "") << ',' << (ran ? fmt("%.9g", r.loop.xd) : "") << '\n';
       }
     }
   }
@@ -150,6 +182,11 @@ void write_summary_json(const EvalRun& run, const std::string& path) {
       c["solve_ms"] = {{"mean", st.mean_ms}, {"median", st.median_ms}, {"p99", st.p99_ms}};
       c["median_iterations"] = st.median_iterations;
       c["median_goal_error"] = std::isfinite(st.median_goal_error) ? json(st.median_goal_error) : json(nullptr);
+      if (st.loop_run > 0)
+        c["closed_loop"] = {{"tasks", st.loop_run},    {"reached", st.loop_reached}, {"missed", st.loop_missed},
+                            {"fell", st.loop_fell},    {"gave_up", st.loop_gave_up},
+                            {"previous_plan_hops", st.loop_previous_plan_hops},
+                            {"reached_pct", 100.0 * st.loop_reached / st.loop_run}};
       c["paper"] = {{"infeasible_pct", p.infeasible}, {"invalid_pct", p.invalid}, {"valid_pct", p.valid},
                     {"mean_s", p.mean_s}};
       cells.push_back(c);

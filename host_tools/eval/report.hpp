@@ -12,6 +12,8 @@ namespace fmp::eval {
 std::string tables_markdown(const EvalRun& run);
 // The side-by-side comparison alone (empty unless the run has both solvers).
 std::string side_by_side_markdown(const EvalRun& run);
+// The closed-loop outcomes per cell (empty unless the run has the SQP and ran the closed loop).
+std::string closed_loop_markdown(const EvalRun& run);
 // Per solver and cell: outcome counts and solve time mean, median and 99th percentile.
 std::string timing_text(const EvalRun& run);
 

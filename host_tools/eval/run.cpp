@@ -17,7 +17,7 @@
 namespace fmp::eval {
 
 Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
-                       const sim::Params& sim) {
+                       const sim::Params& sim, bool closed_loop) {
   const PlannerSettings<double> settings = cell_settings(c, epsilon);
   Result r;
   if (s == SolverKind::sqp) {
@@ -31,6 +31,7 @@ Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilo
     r.solve_us = p.solve_us;
   }
   r.judgement = judge(r.plan, r.plan.status == Status::solved, t.yg, t.xdg, sim);
+  if (closed_loop && s == SolverKind::sqp) r.loop = run_closed_loop(t, c, epsilon, sim);
   return r;
 }
 
@@ -110,6 +111,8 @@ void write_result(Writer& w, const Result& r) {
   w.put(j.replay_fail_step); w.put(j.replay_fail_status); w.put(j.replay_y); w.put(j.replay_xd);
   w.put(j.goal_error);
   w.put(r.solve_us);
+  w.put(r.loop.outcome); w.put(r.loop.hops); w.put(r.loop.previous_plan_hops); w.put(r.loop.fall_status); w.put(r.loop.y); w.put(r.loop.xd);
+  w.vec(r.loop.alpha); w.vec(r.loop.dL);
 }
 
 void read_result(Reader& rd, Result& r) {
@@ -124,13 +127,16 @@ void read_result(Reader& rd, Result& r) {
   rd.get(j.replay_fail_step); rd.get(j.replay_fail_status); rd.get(j.replay_y); rd.get(j.replay_xd);
   rd.get(j.goal_error);
   rd.get(r.solve_us);
+  rd.get(r.loop.outcome); rd.get(r.loop.hops); rd.get(r.loop.previous_plan_hops); rd.get(r.loop.fall_status); rd.get(r.loop.y); rd.get(r.loop.xd);
+  rd.vec(r.loop.alpha); rd.vec(r.loop.dL);
 }
 
 void solve_task(EvalRun& run, const EvalConfig& config, const std::vector<Task>& tasks, std::size_t t) {
   for (std::size_t c = 0; c < config.cells.size(); ++c)
     for (std::size_t s = 0; s < config.solvers.size(); ++s)
       run.results[run.index(t, c, s)] =
-          solve_and_judge(tasks[t], config.cells[c], config.solvers[s], config.epsilon, config.ipopt, config.sim);
+          solve_and_judge(tasks[t], config.cells[c], config.solvers[s], config.epsilon, config.ipopt, config.sim,
+                          config.closed_loop);
 }
 
 // Ipopt 3.11's MUMPS is not thread-safe, so with Ipopt the workers are processes: worker k

@@ -20,14 +20,16 @@ struct EvalConfig {
   unsigned threads = 2;
   IpoptOptions ipopt{};
   std::vector<Cell> cells = table1_cells();
+  bool closed_loop = true;  // also run every task closed loop (SQP only; run_closed_loop)
   sim::Params sim{};
   // Called (from a worker, serialised) after each finished task with the count done so far.
   std::function<void(std::size_t)> progress;
 };
 
 // Solves one task in one cell with one solver and judges the plan.
+// With `closed_loop` (SQP only) the task is also run closed loop (run_closed_loop).
 Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
-                       const sim::Params& sim = {});
+                       const sim::Params& sim = {}, bool closed_loop = false);
 
 struct EvalRun {
   EvalConfig config;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <regex>
+#include <set>
 #include <string>
 
 #include "eval/eval.hpp"
@@ -121,6 +122,16 @@ TEST_CASE("tasks: deterministic, in the box, independent of the count", "[eval][
   CHECK(d[0].y0 != c[0].y0);
 }
 
+TEST_CASE("tasks: no two tasks share a drawn value", "[eval][tasks]") {
+  // Each task has its own stream; overlapping streams would repeat values across tasks (the
+  // evaluation's tasks would then not be independent draws).
+  const auto a = draw_tasks(2000, 1);
+  std::set<double> values;
+  for (const Task& t : a)
+    for (double v : {t.y0, t.xd0, t.yg, t.xdg}) values.insert(v);
+  CHECK(values.size() == 4 * a.size());
+}
+
 TEST_CASE("table: percentages add up to 100 per column", "[eval][table]") {
   for (int a = 0; a <= 25; ++a)
     for (int b = 0; b <= 25; ++b)
@@ -163,6 +174,73 @@ TEST_CASE("table: percentages add up to 100 per column", "[eval][table]") {
   CHECK(md.find("[25.4 / 27.6 / 47.0, 0.29 s]") != std::string::npos);
 }
 
+namespace {
+// Replays the closed loop's executed actions from s_0 in the simulator: it must land where the
+// loop says it did (or fail at its last hop when it fell).
+void check_loop_replays(const Task& t, const ClosedLoop& loop) {
+  REQUIRE(int(loop.alpha.size()) == loop.hops);
+  double y = t.y0, xd = t.xd0;
+  for (int k = 0; k < loop.hops; ++k) {
+    const sim::StepResult r = sim::step({}, y, xd, loop.alpha[std::size_t(k)], loop.dL[std::size_t(k)]);
+    if (loop.outcome == LoopOutcome::fell && k + 1 == loop.hops) {
+      CHECK(r.status == loop.fall_status);
+      CHECK(r.status != sim::StepStatus::valid);
+      return;
+    }
+    REQUIRE(r.status == sim::StepStatus::valid);
+    y = r.y1;
+    xd = r.xd1;
+  }
+  CHECK(y == loop.y);
+  CHECK(xd == loop.xd);
+  CHECK((loop.outcome == LoopOutcome::reached) == within_goal_tolerance(y, xd, t.yg, t.xdg));
+}
+}  // namespace
+
+TEST_CASE("closed loop: reaches an easy goal at hop N, and the hops replay", "[eval][loop]") {
+  const Task t{0, 1.05, 0.3, 1.08, 0.6};
+  for (int n : {3, 4}) {
+    const ClosedLoop loop = run_closed_loop(t, {n, PlannerObjective::state, true}, 0.01);
+    CHECK(loop.outcome == LoopOutcome::reached);
+    CHECK(loop.hops == n);  // due at hop N: no extra hops needed
+    CHECK(loop.previous_plan_hops == 0);
+    check_loop_replays(t, loop);
+  }
+}
+
+TEST_CASE("closed loop: a start with no valid first action is given up at once", "[eval][loop]") {
+  const Task t{0, 0.85, 0.0, 1.0, 0.0};  // barely above touchdown height, standing still
+  const ClosedLoop loop = run_closed_loop(t, {3, PlannerObjective::none, true}, 0.01);
+  CHECK(loop.outcome == LoopOutcome::gave_up);
+  CHECK(loop.hops == 0);
+}
+
+TEST_CASE("closed loop: without margins the hopper can fall, with them it does not", "[eval][loop]") {
+  // Found by evaluate --tasks 200 (seed 1, before the task-draw fix): the no-margin plan slips.
+  const Task t{0, 1.1020381092719009, 0.70061425327292737, 0.83283461831424455, 0.51821928107520376};
+  const ClosedLoop plain = run_closed_loop(t, {3, PlannerObjective::none, false}, 0.01);
+  CHECK(plain.outcome == LoopOutcome::fell);
+  check_loop_replays(t, plain);
+  const ClosedLoop margin = run_closed_loop(t, {3, PlannerObjective::none, true}, 0.01);
+  CHECK(margin.outcome != LoopOutcome::fell);
+  check_loop_replays(t, margin);
+}
+
+TEST_CASE("closed loop: outcomes add up, and it runs only when asked", "[eval][loop]") {
+  EvalConfig cfg;
+  cfg.cells = {{4, PlannerObjective::none, true}};
+  const auto tasks = draw_tasks(24, 5);
+  const EvalRun on = run_evaluation(cfg, tasks);
+  const CellStats st = on.stats(0)[0];
+  CHECK(st.loop_run == 24);
+  CHECK(st.loop_reached + st.loop_missed + st.loop_fell + st.loop_gave_up == 24);
+  CHECK(st.loop_reached > 0);
+  for (std::size_t i = 0; i < tasks.size(); ++i) check_loop_replays(tasks[i], on.results[i].loop);
+  cfg.closed_loop = false;
+  const EvalRun off = run_evaluation(cfg, tasks);
+  CHECK(off.stats(0)[0].loop_run == 0);
+}
+
 TEST_CASE("run: results do not depend on the thread count", "[eval][run]") {
   EvalConfig cfg;
   cfg.cells = {{3, PlannerObjective::none, true}, {3, PlannerObjective::none, false}};
@@ -177,6 +255,8 @@ TEST_CASE("run: results do not depend on the thread count", "[eval][run]") {
     CHECK(a.results[i].plan.status == b.results[i].plan.status);
     CHECK(a.results[i].plan.alpha == b.results[i].plan.alpha);
     CHECK(a.results[i].judgement.outcome == b.results[i].judgement.outcome);
+    CHECK(a.results[i].loop.outcome == b.results[i].loop.outcome);
+    CHECK(a.results[i].loop.alpha == b.results[i].loop.alpha);
   }
   const auto st = a.stats(0);
   REQUIRE(st.size() == 2);
@@ -255,6 +335,11 @@ TEST_CASE("ipopt: worker processes give the same results as one process", "[eval
     CHECK(a.results[i].plan.y == b.results[i].plan.y);
     CHECK(a.results[i].judgement.outcome == b.results[i].judgement.outcome);
     CHECK(a.results[i].judgement.replay_ok == b.results[i].judgement.replay_ok);
+    // The closed loop (SQP only) survives the trip through the worker's file.
+    CHECK(a.results[i].loop.outcome == b.results[i].loop.outcome);
+    CHECK(a.results[i].loop.hops == b.results[i].loop.hops);
+    CHECK(a.results[i].loop.dL == b.results[i].loop.dL);
+    CHECK((a.results[i].loop.outcome == LoopOutcome::not_run) == (cfg.solvers[i % 2] == SolverKind::ipopt));
   }
 }
 #endif
