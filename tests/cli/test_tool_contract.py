@@ -32,6 +32,7 @@ TOOLS = {
     "aslip trajectory": dict(option=("--hops", "1"), flag=None,
                              ok=["--y", "1.05", "--xd", "0.3", "--alpha", "0.1", "--dL", "0.04"], positional=False),
     "plan": dict(option=("--horizon", "4"), flag=None, ok=[], positional=False),
+    "predict": dict(option=("--precision", "float"), flag=None, ok=[], positional=False),
     "build_models": dict(option=("--seed", "1"), flag="--quiet", ok=None, positional=False),
     "evaluate": dict(option=("--tasks", "1"), flag="--quiet", ok=None, positional=False),
     "qp_solve": dict(option=None, flag=None, ok=None, positional=True),
@@ -135,6 +136,11 @@ class Specific(unittest.TestCase):
 
     def rows_plan(self):
         self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,nan,0.6\n")
+
+    def rows_predict(self):
+        self.check_csv_filter(GOOD_ROW, BAD_ROW)
+        r = run(["--precision", "half"], GOOD_ROW)
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
 
     def rows_aslip_trajectory(self):
         r = run(SPEC["ok"])

@@ -1,0 +1,1 @@
+fmp_add_tool(predict SOURCES predict.cpp)
