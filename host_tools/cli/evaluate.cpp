@@ -1,9 +1,11 @@
 // evaluate: the planning evaluation of spec §7 (paper Table I) with the true simulator as judge.
 //   evaluate [--tasks T] [--seed S] [--solver sqp|ipopt|both] [--epsilon E] [--threads K]
-//            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--closed-loop on|off] [--quiet]
+//            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--closed-loop on|off]
+//            [--ground-truth on|off] [--quiet]
 // Writes DIR/table1.md, DIR/tasks.csv, DIR/summary.json and DIR/fig5.png; prints the tables and
 // per-cell solve times (mean, median, 99th percentile). --closed-loop also executes every task
-// hop by hop with a shrinking horizon (the closed-loop table of table1.md).
+// hop by hop with a shrinking horizon; --ground-truth decides every task with the simulator
+// alone (host_tools/feasibility) and reports the planner against it (tables in table1.md).
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -20,7 +22,7 @@ const char* kUsage =
     "usage: evaluate [--tasks T (1000)] [--seed S (1)] [--solver sqp|ipopt|both (sqp)]\n"
     "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
     "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--ipopt-print-level L]\n"
-    "                [--closed-loop on|off (on)] [--quiet]\n"
+    "                [--closed-loop on|off (on)] [--ground-truth on|off (on)] [--quiet]\n"
     "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n";
 }
 
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
   return host::run_tool("evaluate", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level",
-                     "closed-loop"},
+                     "closed-loop", "ground-truth"},
                     {"quiet"});
     eval::EvalConfig cfg;
     cfg.tasks = static_cast<std::size_t>(args.integer("tasks", 1000, 1, 10000000));
@@ -53,6 +55,9 @@ int main(int argc, char** argv) {
     const std::string loop = args.str("closed-loop", "on");
     if (loop != "on" && loop != "off") throw host::UsageError("--closed-loop must be 'on' or 'off'");
     cfg.closed_loop = loop == "on";
+    const std::string truth = args.str("ground-truth", "on");
+    if (truth != "on" && truth != "off") throw host::UsageError("--ground-truth must be 'on' or 'off'");
+    cfg.ground_truth = truth == "on";
     const std::string plot = args.str("plot", "on");
     if (plot != "on" && plot != "off") throw host::UsageError("--plot must be 'on' or 'off'");
     const bool quiet = args.has("quiet");

@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(fmp_eval eval.cpp run.cpp report.cpp ipopt_planner.cpp)
 add_library(fmp::eval ALIAS fmp_eval)
 target_include_directories(fmp_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(fmp_eval PUBLIC fmp::planning fmp::sim fmp::common PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fmp_eval PUBLIC fmp::planning fmp::sim fmp::common fmp::feasibility PRIVATE nlohmann_json::nlohmann_json)
 fmp_warnings(fmp_eval)
 
 # Ipopt (Debian's coinor-libipopt-dev, pkg-config "ipopt"): only with FMP_WITH_IPOPT, only here.

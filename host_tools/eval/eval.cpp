@@ -9,6 +9,9 @@
 #include <thread>
 
 #include "common/csv.hpp"
+#include "fmp/mlp.hpp"
+#include "fmp/models/failure_margin.hpp"
+#include "fmp/models/return_map.hpp"
 
 namespace fmp::eval {
 
@@ -231,7 +234,51 @@ double quantile(std::vector<double> v, double q) {
   return v[lo] * (1 - f) + v[hi] * f;
 }
 
-CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results) {
+const char* to_string(LossCause c) {
+  switch (c) {
+    case LossCause::none: return "";
+    case LossCause::margin: return "margin";
+    case LossCause::return_map: return "return_map";
+    case LossCause::local: return "local";
+    case LossCause::invalid: return "invalid";
+  }
+  return "unknown";
+}
+
+LossCause classify_loss(const Judgement& j, const feasibility::Result& truth, const Cell& c, double epsilon,
+                        double y0, double xd0, double yg, double xdg, const sim::Params& params) {
+  if (truth.verdict != feasibility::Verdict::feasible || j.outcome == Outcome::valid) return LossCause::none;
+  if (j.outcome == Outcome::invalid) return LossCause::invalid;
+  const Mlp<double, models::FailureMarginModel> margin;
+  const Mlp<double, models::ReturnMapModel> return_map;
+  const std::size_t N = truth.alpha.size();
+  // The margin at the witness's true states.
+  if (c.margin) {
+    double y = y0, xd = xd0;
+    for (std::size_t n = 0; n < N; ++n) {
+      Eigen::Vector4d x(y, xd, truth.alpha[n], truth.dL[n]);
+      Eigen::Matrix<double, 1, 1> m;
+      if (margin.evaluate(x, m) != Status::solved || m(0) < epsilon) return LossCause::margin;
+      const sim::StepResult r = sim::step(params, y, xd, truth.alpha[n], truth.dL[n]);
+      y = r.y1;
+      xd = r.xd1;
+    }
+  }
+  // The learned return map rolled out with the witness's actions.
+  double y = y0, xd = xd0;
+  for (std::size_t n = 0; n < N; ++n) {
+    Eigen::Vector4d x(y, xd, truth.alpha[n], truth.dL[n]);
+    Eigen::Vector3d p;
+    if (return_map.evaluate(x, p) != Status::solved) return LossCause::return_map;
+    y = p(1);
+    xd = p(2);
+  }
+  if (!within_goal_tolerance(y, xd, yg, xdg)) return LossCause::return_map;
+  return LossCause::local;
+}
+
+CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results,
+                    const std::vector<const feasibility::Result*>& truth) {
   CellStats st;
   st.cell = c;
   st.solver = s;
@@ -257,6 +304,23 @@ CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*
     }
     if (r->loop.outcome != LoopOutcome::not_run) ++st.loop_run;
     st.loop_previous_plan_hops += r->loop.previous_plan_hops;
+    const std::size_t i = std::size_t(st.tasks - 1);
+    if (i < truth.size() && truth[i] != nullptr) {
+      ++st.truth_run;
+      const bool feasible = truth[i]->verdict == feasibility::Verdict::feasible;
+      const bool valid = r->judgement.outcome == Outcome::valid;
+      st.truly_feasible += feasible;
+      st.valid_and_feasible += feasible && valid;
+      st.reached_and_feasible += feasible && r->loop.outcome == LoopOutcome::reached;
+      st.valid_not_found += valid && !feasible;
+      switch (r->loss) {
+        case LossCause::margin: ++st.lost_margin; break;
+        case LossCause::return_map: ++st.lost_return_map; break;
+        case LossCause::local: ++st.lost_local; break;
+        case LossCause::invalid: ++st.lost_invalid; break;
+        case LossCause::none: break;
+      }
+    }
   }
   double sum = 0;
   for (double m : ms) sum += m;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "feasibility/feasibility.hpp"
 #include "fmp/footstep_planner.hpp"
 #include "planning/planning.hpp"
 #include "sim/aslip.hpp"
@@ -111,6 +112,18 @@ struct ClosedLoop {
 // planner node's previous_plan fallback does; without one left the task is given up.
 ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const sim::Params& params = {});
 
+// Why a truly feasible task has no valid plan (the ground truth's witness W tells them apart):
+//   margin      the learned margin rules W out: M(s_n, a_n) < epsilon at a true state of W
+//               (margin cells only): the margin's conservatism
+//   return_map  the learned return map, rolled out from s_0 with W's actions, ends outside the
+//               goal tolerance: the model's dynamics do not admit W
+//   local       the models admit W, yet the solver declared the task infeasible: a local verdict
+//   invalid     the solver returned a plan that fails in the simulator
+enum class LossCause : std::uint8_t { none = 0, margin, return_map, local, invalid };
+const char* to_string(LossCause c);
+LossCause classify_loss(const Judgement& j, const feasibility::Result& truth, const Cell& c, double epsilon,
+                        double y0, double xd0, double yg, double xdg, const sim::Params& params = {});
+
 // One solve of one task in one cell by one solver.
 struct Result {
   host::PlanRecord plan;
@@ -118,6 +131,7 @@ struct Result {
   Judgement judgement;
   double solve_us = 0;
   ClosedLoop loop;  // SQP only, when the evaluation runs the closed loop
+  LossCause loss = LossCause::none;  // with the ground truth: why a feasible task was lost
 };
 
 // Runs fn(i) for i in [0, n) on `threads` workers taking one index at a time (results go in
@@ -138,8 +152,14 @@ struct CellStats {
   // Closed loop (tasks where it ran): outcomes.
   int loop_run = 0, loop_reached = 0, loop_missed = 0, loop_fell = 0, loop_gave_up = 0;
   int loop_previous_plan_hops = 0;
+  // Against the ground truth (tasks where it ran): feasible tasks, and what became of them.
+  int truth_run = 0, truly_feasible = 0, valid_and_feasible = 0, reached_and_feasible = 0;
+  int lost_margin = 0, lost_return_map = 0, lost_local = 0, lost_invalid = 0;
+  int valid_not_found = 0;  // valid plans on tasks the search found no witness for (its misses)
 };
-CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results);
+// `truth` (optional, one per result, same order): the ground truth of each result's task.
+CellStats summarize(const Cell& c, SolverKind s, const std::vector<const Result*>& results,
+                    const std::vector<const feasibility::Result*>& truth = {});
 
 // Percentages of (a, b, c) out of a + b + c in tenths of a percent, rounded by largest
 // remainder so that they add up to exactly 1000 (100.0 %).

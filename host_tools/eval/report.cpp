@@ -77,6 +77,33 @@ std::string closed_loop_markdown(const EvalRun& run) {
   return os.str();
 }
 
+std::string ground_truth_markdown(const EvalRun& run) {
+  const int si = run.solver_slot(SolverKind::sqp);
+  if (si < 0 || !run.config.ground_truth) return "";
+  std::ostringstream os;
+  os << "### Against the ground truth (firmware SQP, double)\n\n"
+     << "Truly feasible: the simulator-only search (`feasibility`, host_tools/feasibility) found an N-step "
+        "sequence valid at every step that ends within |dy| <= "
+     << kGoalToleranceY << ", |dxd| <= " << kGoalToleranceXd
+     << ". The lost feasible tasks by cause: declared infeasible because the learned margin rules out the "
+        "witness (margin), because the learned return map does not take the witness to the goal (return map), "
+        "or although the models admit it (local); or a plan that fails in the simulator (invalid). "
+        "\"Valid, no witness\" counts valid plans on tasks the search did not decide feasible (its misses, or "
+        "valid plans that end outside the tolerance). The search took "
+     << fmt("%.1f", run.truth_seconds) << " s.\n\n";
+  os << "| cell | truly feasible % | valid / feasible % | closed-loop reached / feasible % | lost: margin | "
+        "return map | local | invalid | valid, no witness |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const CellStats& st : run.stats(std::size_t(si))) {
+    const double f = st.truly_feasible > 0 ? st.truly_feasible : 1;
+    os << "| " << cell_name(st.cell) << " | " << fmt("%.1f", 100.0 * st.truly_feasible / std::max(1, st.truth_run))
+       << " | " << fmt("%.1f", 100.0 * st.valid_and_feasible / f) << " | "
+       << (st.loop_run > 0 ? fmt("%.1f", 100.0 * st.reached_and_feasible / f) : std::string("-")) << " | "
+       << st.lost_margin << " | " << st.lost_return_map << " | " << st.lost_local << " | " << st.lost_invalid << " | "
+       << st.valid_not_found << " |\n";
+  }
+  return os.str();
+}
+
 std::string tables_markdown(const EvalRun& run) {
   std::ostringstream os;
   os << "# Table I: footstep planning on " << run.tasks.size() << " random tasks (seed " << run.config.seed
@@ -91,6 +118,8 @@ std::string tables_markdown(const EvalRun& run) {
   os << side_by_side_markdown(run);
   const std::string loop = closed_loop_markdown(run);
   if (!loop.empty()) os << "\n" << loop;
+  const std::string truth = ground_truth_markdown(run);
+  if (!truth.empty()) os << "\n" << truth;
   return os.str();
 }
 
@@ -118,7 +147,7 @@ void write_tasks_csv(const EvalRun& run, const std::string& path) {
   std::ofstream f = open_out(path);
   f << "task,y0,xd0,yg,xdg,cell,horizon,objective,margin,solver,status,solver_status,outcome,pair_fail_step,"
        "pair_fail_status,replay,replay_fail_step,replay_fail_status,replay_y,replay_xd,goal_error,iterations,"
-       "solve_us,min_margin,max_violation,objective_value,loop_outcome,loop_hops,loop_previous_plan_hops,loop_fall_status,loop_y,loop_xd\n";
+       "solve_us,min_margin,max_violation,objective_value,loop_outcome,loop_hops,loop_previous_plan_hops,loop_fall_status,loop_y,loop_xd,truth,loss\n";
   for (std::size_t t = 0; t < run.tasks.size(); ++t) {
     const Task& k = run.tasks[t];
     for (std::size_t c = 0; c < run.config.cells.size(); ++c) {
@@ -142,7 +171,9 @@ void write_tasks_csv(const EvalRun& run, const std::string& path) {
         f << to_string(r.loop.outcome) << ',' << (ran ? std::to_string(r.loop.hops) : "") << ','
           << (ran ? std::to_string(r.loop.previous_plan_hops) : "") << ','
           << (r.loop.outcome == LoopOutcome::fell ? sim::to_string(r.loop.fall_status) : "") << ','
-          << (ran ? fmt("%.9g", r.loop.y) : "") << ',' << (ran ? fmt("%.9g", r.loop.xd) : "") << '\n';
+          << (ran ? fmt("%.9g", r.loop.y) : "") << ',' << (ran ? fmt("%.9g", r.loop.xd) : "") << ',';
+        const feasibility::Result* truth = run.truth_of(t, cell.horizon);
+        f << (truth ? feasibility::to_string(truth->verdict) : "") << ',' << to_string(r.loss) << '\n';
       }
     }
   }
@@ -187,6 +218,15 @@ void write_summary_json(const EvalRun& run, const std::string& path) {
                             {"fell", st.loop_fell},    {"gave_up", st.loop_gave_up},
                             {"previous_plan_hops", st.loop_previous_plan_hops},
                             {"reached_pct", 100.0 * st.loop_reached / st.loop_run}};
+      if (st.truth_run > 0)
+        c["ground_truth"] = {{"tasks", st.truth_run},
+                             {"truly_feasible", st.truly_feasible},
+                             {"valid_and_feasible", st.valid_and_feasible},
+                             {"valid_over_feasible_pct", st.truly_feasible > 0 ? 100.0 * st.valid_and_feasible / st.truly_feasible : 0.0},
+                             {"reached_and_feasible", st.reached_and_feasible},
+                             {"lost", {{"margin", st.lost_margin}, {"return_map", st.lost_return_map},
+                                       {"local", st.lost_local}, {"invalid", st.lost_invalid}}},
+                             {"valid_without_witness", st.valid_not_found}};
       c["paper"] = {{"infeasible_pct", p.infeasible}, {"invalid_pct", p.invalid}, {"valid_pct", p.valid},
                     {"mean_s", p.mean_s}};
       cells.push_back(c);

@@ -14,6 +14,9 @@ std::string tables_markdown(const EvalRun& run);
 std::string side_by_side_markdown(const EvalRun& run);
 // The closed-loop outcomes per cell (empty unless the run has the SQP and ran the closed loop).
 std::string closed_loop_markdown(const EvalRun& run);
+// Valid plans against the simulator-only ground truth, and the lost tasks by cause (empty
+// unless the run has the SQP and decided the ground truth).
+std::string ground_truth_markdown(const EvalRun& run);
 // Per solver and cell: outcome counts and solve time mean, median and 99th percentile.
 std::string timing_text(const EvalRun& run);
 

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -53,8 +54,12 @@ std::vector<CellStats> EvalRun::stats(std::size_t solver) const {
   std::vector<CellStats> out;
   for (std::size_t c = 0; c < config.cells.size(); ++c) {
     std::vector<const Result*> rs;
-    for (std::size_t t = 0; t < tasks.size(); ++t) rs.push_back(&at(t, c, solver));
-    out.push_back(summarize(config.cells[c], config.solvers[solver], rs));
+    std::vector<const feasibility::Result*> ts;
+    for (std::size_t t = 0; t < tasks.size(); ++t) {
+      rs.push_back(&at(t, c, solver));
+      ts.push_back(truth_of(t, config.cells[c].horizon));
+    }
+    out.push_back(summarize(config.cells[c], config.solvers[solver], rs, ts));
   }
   return out;
 }
@@ -190,6 +195,36 @@ bool run_in_processes(EvalRun& run, const EvalConfig& config, const std::vector<
   return true;
 }
 
+// The ground truth of every task for every horizon of the cells (threads: the search uses the
+// SQP planner only, which is thread-safe), then the cause of every feasible task that was lost.
+void decide_ground_truth(EvalRun& run, const EvalConfig& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t stride = std::size_t(host::kMaxHorizon + 1);
+  run.truth.assign(run.tasks.size() * stride, feasibility::Result{});
+  run.truth_done.assign(run.tasks.size() * stride, false);
+  std::vector<int> horizons;
+  for (const Cell& c : config.cells)
+    if (std::find(horizons.begin(), horizons.end(), c.horizon) == horizons.end()) horizons.push_back(c.horizon);
+  for (int h : horizons)
+    for (std::size_t t = 0; t < run.tasks.size(); ++t) run.truth_done[t * stride + std::size_t(h)] = true;
+  parallel_tasks(run.tasks.size() * horizons.size(), config.threads, [&](std::size_t k) {
+    const std::size_t t = k / horizons.size();
+    const int h = horizons[k % horizons.size()];
+    const Task& task = run.tasks[t];
+    run.truth[t * stride + std::size_t(h)] =
+        feasibility::decide(task.y0, task.xd0, task.yg, task.xdg, h, config.feasibility);
+  });
+  for (std::size_t t = 0; t < run.tasks.size(); ++t)
+    for (std::size_t c = 0; c < config.cells.size(); ++c)
+      for (std::size_t s = 0; s < config.solvers.size(); ++s) {
+        Result& r = run.results[run.index(t, c, s)];
+        const Task& task = run.tasks[t];
+        r.loss = classify_loss(r.judgement, *run.truth_of(t, config.cells[c].horizon), config.cells[c],
+                               config.epsilon, task.y0, task.xd0, task.yg, task.xdg, config.sim);
+      }
+  run.truth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
 
 EvalRun run_evaluation(const EvalConfig& config) {
@@ -226,6 +261,7 @@ EvalRun run_evaluation(const EvalConfig& config, const std::vector<Task>& tasks)
       }
     });
   run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (config.ground_truth) decide_ground_truth(run, config);
   return run;
 }
 

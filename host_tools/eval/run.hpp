@@ -21,6 +21,8 @@ struct EvalConfig {
   IpoptOptions ipopt{};
   std::vector<Cell> cells = table1_cells();
   bool closed_loop = true;  // also run every task closed loop (SQP only; run_closed_loop)
+  bool ground_truth = true;  // decide every task's feasibility with the simulator alone
+  feasibility::Settings feasibility{};
   sim::Params sim{};
   // Called (from a worker, serialised) after each finished task with the count done so far.
   std::function<void(std::size_t)> progress;
@@ -35,7 +37,16 @@ struct EvalRun {
   EvalConfig config;
   std::vector<Task> tasks;
   std::vector<Result> results;  // [(task * cells + cell) * solvers + solver]
-  double wall_seconds = 0;
+  // With config.ground_truth: [task * (kMaxHorizon + 1) + horizon], for the cells' horizons.
+  std::vector<feasibility::Result> truth;
+  std::vector<bool> truth_done;
+  double wall_seconds = 0, truth_seconds = 0;
+
+  // The ground truth of a task for a horizon, or nullptr when it was not decided.
+  const feasibility::Result* truth_of(std::size_t task, int horizon) const {
+    const std::size_t i = task * std::size_t(host::kMaxHorizon + 1) + std::size_t(horizon);
+    return i < truth_done.size() && truth_done[i] ? &truth[i] : nullptr;
+  }
 
   std::size_t index(std::size_t task, std::size_t cell, std::size_t solver) const {
     return (task * config.cells.size() + cell) * config.solvers.size() + solver;

@@ -9,7 +9,7 @@ if(NOT Python3_Interpreter_FOUND)
   message(STATUS "tests/cli: no python3, the tool contract tests are skipped")
   return()
 endif()
-foreach(tool "aslip step" "aslip trajectory" plan predict build_models evaluate qp_solve candump_decode planner_node hil_plant)
+foreach(tool "aslip step" "aslip trajectory" plan predict feasibility build_models evaluate qp_solve candump_decode planner_node hil_plant)
   string(REPLACE " " "_" test_name "${tool}")
   add_test(NAME tool_contract.${test_name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_tool_contract.py

@@ -32,6 +32,7 @@ TOOLS = {
     "aslip trajectory": dict(option=("--hops", "1"), flag=None,
                              ok=["--y", "1.05", "--xd", "0.3", "--alpha", "0.1", "--dL", "0.04"], positional=False),
     "plan": dict(option=("--horizon", "4"), flag=None, ok=[], positional=False),
+    "feasibility": dict(option=("--horizon", "3"), flag="--no-planner-seeds", ok=[], positional=False),
     "predict": dict(option=("--precision", "float"), flag=None, ok=[], positional=False),
     "build_models": dict(option=("--seed", "1"), flag="--quiet", ok=None, positional=False),
     "evaluate": dict(option=("--tasks", "1"), flag="--quiet", ok=None, positional=False),
@@ -136,6 +137,13 @@ class Specific(unittest.TestCase):
 
     def rows_plan(self):
         self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,nan,0.6\n")
+
+    def rows_feasibility(self):
+        self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,1.08,\n")
+        r = run(["--horizon", "3"], "1.05,0.3,1.08,0.6\n")
+        self.assertTrue(r.stdout.splitlines()[1].startswith("feasible,"), r.stdout)
+        r = run(["--seeds", "-1"], "")
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
 
     def rows_predict(self):
         self.check_csv_filter(GOOD_ROW, BAD_ROW)

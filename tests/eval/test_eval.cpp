@@ -241,6 +241,34 @@ TEST_CASE("closed loop: outcomes add up, and it runs only when asked", "[eval][l
   CHECK(off.stats(0)[0].loop_run == 0);
 }
 
+TEST_CASE("ground truth: every feasible task is valid or lost for one cause, witnesses replay", "[eval][truth]") {
+  EvalConfig cfg;
+  cfg.cells = {{3, PlannerObjective::none, true}, {3, PlannerObjective::none, false}};
+  const auto tasks = draw_tasks(16, 9);
+  const EvalRun run = run_evaluation(cfg, tasks);
+  for (const CellStats& st : run.stats(0)) {
+    INFO(cell_name(st.cell));
+    CHECK(st.truth_run == 16);
+    CHECK(st.valid_and_feasible + st.lost_margin + st.lost_return_map + st.lost_local + st.lost_invalid ==
+          st.truly_feasible);
+    CHECK(st.valid_not_found == 0);  // the search starts from the planner's own plans
+    if (!st.cell.margin) CHECK(st.lost_margin == 0);
+  }
+  for (std::size_t t = 0; t < tasks.size(); ++t) {
+    const feasibility::Result* truth = run.truth_of(t, 3);
+    REQUIRE(truth != nullptr);
+    CHECK(run.truth_of(t, 4) == nullptr);  // only the cells' horizons
+    if (truth->verdict != feasibility::Verdict::feasible) continue;
+    double y = 0, xd = 0;
+    CHECK(feasibility::rollout({}, tasks[t].y0, tasks[t].xd0, truth->alpha, truth->dL, y, xd));
+    CHECK(within_goal_tolerance(y, xd, tasks[t].yg, tasks[t].xdg));
+  }
+  cfg.ground_truth = false;
+  const EvalRun off = run_evaluation(cfg, tasks);
+  CHECK(off.stats(0)[0].truth_run == 0);
+  CHECK(off.truth_of(0, 3) == nullptr);
+}
+
 TEST_CASE("run: results do not depend on the thread count", "[eval][run]") {
   EvalConfig cfg;
   cfg.cells = {{3, PlannerObjective::none, true}, {3, PlannerObjective::none, false}};

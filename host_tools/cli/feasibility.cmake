@@ -1,0 +1,1 @@
+fmp_add_tool(feasibility SOURCES feasibility.cpp LIBS fmp::feasibility)
