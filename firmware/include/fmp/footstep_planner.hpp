@@ -50,60 +50,33 @@ enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
 
 template <typename Scalar>
 struct PlannerSettings {
+  // Why each default is what it is, with the measurements: docs/design-notes.md, "Planner
+  // settings: the measured trade-offs".
   bool margin_constraints = true;
-  // M >= epsilon. The model report's threshold for 99 % precision on uniform samples is 0.005,
-  // but plans sit on the margin's edge. With the exact-Hessian SQP, on the 1000 tasks of
-  // `evaluate --seed 1` (margin cells, % invalid / valid): 0.005 gave 2.2-5.1 / 53.8-55.9,
-  // 0.01 gave 0.0-0.4 / 55.1-56.8, 0.015 gave 0.0-0.1 / 52.7-55.5, 0.025 none / 46.1-50.0.
-  Scalar epsilon = Scalar(0.01);
+  Scalar epsilon = Scalar(0.01);  // margin rows M(s_n, a_n) >= epsilon
   PlannerObjective objective = PlannerObjective::state;
   SqpSettings<Scalar> sqp = default_sqp();
-  // Pre-check (margin constraints only): when the largest first-step margin found by a grid
-  // search of the action box (fmp/margin_search.hpp) is below epsilon - precheck_slack, no
-  // a_0 can satisfy the first margin row and the task is declared infeasible at once. (The
-  // start's own a_0 is tried first; if it reaches the threshold the search is skipped.)
-  // A negative value disables the pre-check.
+  // Margin constraints only: when the largest first-step margin of a grid search of the action
+  // box (fmp/margin_search.hpp; the start's own a_0 is tried first) is below epsilon -
+  // precheck_slack, the task is declared infeasible at once. Negative: no pre-check.
   Scalar precheck_slack = Scalar(0.02);
-  // Cold solves only (margin constraints on): when the SQP declares the task infeasible, solve
-  // once more from FootstepPlanner::restart_guess (within what is left of the time budget).
-  // On 400 random N = 4 tasks this turned 2.5-2.75 % of the tasks from infeasible into solved;
-  // it costs 40 % of the mean and 50 % of the 99th-percentile cold solve time (bench_planner,
-  // double, state objective: p99 2.1 ms off, 3.3 ms on). A restart heading for the first
-  // verdict's least-violation point is abandoned early (run(), SqpSettings::abandon_*).
+  // Cold solves with margin constraints: after an infeasible verdict, solve once more from
+  // FootstepPlanner::restart_guess within what is left of the time budget.
   bool restart_on_infeasible = true;
-  // Iteration cap of that restart (at most sqp.max_iter). A restart that does not solve within
-  // it keeps the first verdict (infeasible): it only ever adds solved plans, and this bounds
-  // what it costs on the tasks that are infeasible after all. The restarts that solve took at
-  // most 26 iterations on 1000 random N = 4 tasks, and Table I (evaluate --tasks 1000) lost
-  // one valid plan at 40 and none at 50; 100 let one infeasible task run 8 ms.
+  // Iteration cap of that restart (at most sqp.max_iter); one that does not solve keeps the
+  // first verdict, so the restart only ever adds solved plans.
   int restart_max_iter = 50;
-  // Iteration cap of a warm replan (at most sqp.max_iter). One that does not solve within it,
-  // or is declared infeasible, is solved again from the cold guess (FootstepPlanner::run):
-  // the shifted plan can be a poor start for the new task. On the 568 warm replans from s_1
-  // of the solved plans of 1000 random N = 4 tasks (double), warm starts alone solved 550
-  // (p99 5.2 ms); with the fallback 566, and the cap at 100 / 50 / 30 / 20 / 15 gave p99
-  // 6.2 / 3.1 / 2.3 / 1.9 / 1.8 ms (float: 557 solved alone, 569 with the fallback, p99 1.0 ms
-  // at 100, 1.4 ms at 20).
+  // Iteration cap of a warm replan (at most sqp.max_iter); one that does not solve within it,
+  // or is declared infeasible, is solved again from the cold guess.
   int replan_max_iter = 20;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
-    // The nets' second derivatives are cheap (FootstepNlp::hessian): on 400 random N = 4
-    // tasks with the state objective, the exact Hessian solved 206 vs BFGS's 179, with a
-    // median of 5 iterations instead of 25 and 1 iteration limit instead of 21.
-    s.hessian = SqpHessian::exact;
+    s.hessian = SqpHessian::exact;  // the nets' second derivatives are cheap (FootstepNlp::hessian)
     s.max_iter = 100;
-    // Infeasibility verdicts sooner: a least-violation point is taken as reached when the
-    // linearised violation can fall by at most 0.1 % (SQP default 1e-6), or after 4 elastic
-    // iterations that cut it by less than 2 % (default 6). On 1000 random N = 4 tasks (state
-    // objective, double): the same 568 solved, mean solve time -20 %, p99 -23 %; Table I
-    // (evaluate --tasks 1000) valid plans within one task of before in every margin cell
-    // (3 elastic iterations lost two in N3 state).
-    s.tol_infeasible = Scalar(1e-3);
+    s.tol_infeasible = Scalar(1e-3);  // infeasibility verdicts sooner (SQP defaults: 1e-6, 6)
     s.stall_iters = 4;
-    // In float the networks' rounding noise keeps the scaled stationarity near sqrt(eps)
-    // (3.5e-4); asking for exactly that stalls the line search on some targets (seen on
-    // the Cortex-M7), so float asks for 1e-3. Double keeps the SQP's default.
+    // Float: the networks' rounding noise keeps the scaled stationarity near sqrt(eps).
     if (sizeof(Scalar) < sizeof(double)) {
       s.tol_opt = Scalar(1e-3);
       s.max_iter = 200;
