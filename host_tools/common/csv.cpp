@@ -55,7 +55,8 @@ double parse_finite(const std::string& text, std::size_t line, const std::string
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0')
+  // strtod stops at an embedded NUL as at the end: compare with the real end of the field.
+  if (end == text.c_str() || end != text.c_str() + text.size())
     throw CsvError(line, name, "'" + text + "' is not a number");
   if (std::isnan(v)) throw CsvError(line, name, "NaN is not allowed");
   if (std::isinf(v)) throw CsvError(line, name, "'" + text + "' is not finite");

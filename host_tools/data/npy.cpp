@@ -58,6 +58,12 @@ Header read_header(std::ifstream& f, const std::string& path) {
   } else {
     throw NpyError(path + ": unsupported .npy version " + std::to_string(int(version[0])));
   }
+  // The length is read from the file: check it against the file before allocating for it.
+  const std::streampos after_prefix = f.tellg();
+  f.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::size_t>(f.tellg());
+  f.seekg(after_prefix);
+  if (len > file_size - prefix) throw NpyError(path + ": truncated header");
   std::string dict(len, '\0');
   if (!f.read(dict.data(), static_cast<std::streamsize>(len))) throw NpyError(path + ": truncated header");
   Header h;
@@ -76,8 +82,14 @@ Header read_header(std::ifstream& f, const std::string& path) {
   const auto p1 = s.find('('), p2 = s.find(')');
   std::stringstream ss(s.substr(p1 + 1, p2 - p1 - 1));
   for (std::string tok; std::getline(ss, tok, ',');) {
-    if (tok.find_first_not_of(" ") == std::string::npos) continue;
-    h.shape.push_back(std::stoull(tok));
+    const auto first = tok.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos) continue;
+    // Digits only, at most 18 (< 1e18): std::stoull would throw its own exception types on
+    // garbage and on overflow, and would take "-1" for 2^64 - 1.
+    const std::string digits = tok.substr(first, tok.find_last_not_of(" \t\r\n") - first + 1);
+    if (digits.size() > 18 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw NpyError(path + ": bad shape entry '" + digits + "'");
+    h.shape.push_back(std::stoull(digits));
   }
   return h;
 }
@@ -102,7 +114,11 @@ std::vector<T> read_body(const std::string& path, const char* descr, const char*
   if (expected_rows != std::numeric_limits<std::size_t>::max() && rows != expected_rows)
     throw NpyError(path + ": array has " + std::to_string(rows) + " rows, expected " +
                    std::to_string(expected_rows) + " (files of one dataset do not match)");
-  const std::size_t n = rows * (cols == 0 ? 1 : cols);
+  const std::size_t width = cols == 0 ? 1 : cols;
+  // A shape whose byte count wraps around would pass the size check below as a small array.
+  if (rows > (std::numeric_limits<std::size_t>::max() - h.data_offset) / sizeof(T) / width)
+    throw NpyError(path + ": array of " + std::to_string(rows) + " rows is too large");
+  const std::size_t n = rows * width;
   f.seekg(0, std::ios::end);
   const std::size_t size = static_cast<std::size_t>(f.tellg());
   const std::size_t need = h.data_offset + n * sizeof(T);

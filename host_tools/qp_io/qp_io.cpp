@@ -34,7 +34,8 @@ class Tokens {
     errno = 0;
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
-    if (end == t.c_str() || *end != '\0') fail(count_, t, std::string("bad number for ") + what);
+    // strtod stops at an embedded NUL as at the end: compare with the token's real end.
+    if (end == t.c_str() || end != t.c_str() + t.size()) fail(count_, t, std::string("bad number for ") + what);
     if (std::isnan(v)) fail(count_, t, std::string("NaN for ") + what);
     return v;
   }
@@ -48,7 +49,7 @@ class Tokens {
     char* end = nullptr;
     errno = 0;
     const long v = std::strtol(t.c_str(), &end, 10);
-    if (end == t.c_str() || *end != '\0' || errno != 0 || v < 0 || v > 1000000)
+    if (end == t.c_str() || end != t.c_str() + t.size() || errno != 0 || v < 0 || v > 1000000)
       fail(count_, t, std::string("bad count for ") + what);
     return static_cast<int>(v);
   }
@@ -85,38 +86,41 @@ QpData parse_qp(std::istream& in, const std::string& file) {
   d.m = t.count("m");
   d.f_opt = t.number("f_opt");
   const auto nn = static_cast<std::size_t>(d.n), mm = static_cast<std::size_t>(d.m);
-  d.P.resize(nn * nn);
-  for (auto& v : d.P) v = t.finite("P");
+  // The vectors grow as their tokens arrive: the header's counts must not size an allocation
+  // (n = 1e6 would ask for 8 TB for P before the first missing token is noticed).
+  auto read_values = [](std::vector<double>& v, std::size_t count, auto&& read_one) {
+    v.clear();
+    for (std::size_t k = 0; k < count; ++k) v.push_back(read_one());
+  };
+  read_values(d.P, nn * nn, [&] { return t.finite("P"); });
   for (std::size_t i = 0; i < nn; ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (d.P[i * nn + j] != d.P[j * nn + i])
         t.fail(0, "", "P is not symmetric (row " + std::to_string(i + 1) + ", column " +
                           std::to_string(j + 1) + ")");
-  d.q.resize(nn);
-  for (auto& v : d.q) v = t.finite("q");
+  read_values(d.q, nn, [&] { return t.finite("q"); });
   d.r = t.finite("r");
-  d.A.resize(mm * nn);
-  for (auto& v : d.A) v = t.finite("A");
-  d.l.resize(mm);
-  for (auto& v : d.l) {
-    v = t.number("l");
+  read_values(d.A, mm * nn, [&] { return t.finite("A"); });
+  read_values(d.l, mm, [&] {
+    const double v = t.number("l");
     if (v == INFINITY) t.fail(t.index(), "inf", "lower row bound +inf");
-  }
-  d.u.resize(mm);
-  for (auto& v : d.u) {
-    v = t.number("u");
+    return v;
+  });
+  read_values(d.u, mm, [&] {
+    const double v = t.number("u");
     if (v == -INFINITY) t.fail(t.index(), "-inf", "upper row bound -inf");
-  }
-  d.lb.resize(nn);
-  for (auto& v : d.lb) {
-    v = t.number("lb");
+    return v;
+  });
+  read_values(d.lb, nn, [&] {
+    const double v = t.number("lb");
     if (v == INFINITY) t.fail(t.index(), "inf", "lower bound +inf");
-  }
-  d.ub.resize(nn);
-  for (auto& v : d.ub) {
-    v = t.number("ub");
+    return v;
+  });
+  read_values(d.ub, nn, [&] {
+    const double v = t.number("ub");
     if (v == -INFINITY) t.fail(t.index(), "-inf", "upper bound -inf");
-  }
+    return v;
+  });
   std::string extra;
   if (t.in_ >> extra)
     t.fail(t.index() + 1, extra, "extra token after the data (n=" + std::to_string(d.n) +

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -165,12 +166,30 @@ void write_vec(std::ostream& os, const char* tag, const double* v, Eigen::Index 
   }
   os << '\n';
 }
-void read_vec(std::istream& is, const char* tag, double* v, Eigen::Index n,
-              const std::string& path) {
+// Reads `tag` then n numbers. The vector grows as the numbers arrive, so a count taken from
+// the file cannot size an allocation larger than the file itself.
+std::vector<double> read_vec(std::istream& is, const char* tag, std::uint64_t n,
+                             const std::string& path) {
   std::string t;
   if (!(is >> t) || t != tag) throw std::runtime_error(path + ": expected '" + tag + "'");
-  for (Eigen::Index i = 0; i < n; ++i)
-    if (!(is >> v[i])) throw std::runtime_error(path + ": truncated '" + tag + "'");
+  std::vector<double> v;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    double x = 0;
+    if (!(is >> x)) throw std::runtime_error(path + ": truncated '" + tag + "'");
+    v.push_back(x);
+  }
+  return v;
+}
+// Model::param_count() of a shape, in 64 bits (the int sum overflows for huge shapes).
+std::uint64_t param_count_of(int inputs, int outputs, int width, int depth) {
+  const std::uint64_t w = static_cast<std::uint64_t>(width);
+  const std::uint64_t hidden_layer = w * (w + 1);  // < 2^62
+  const std::uint64_t hidden_layers = static_cast<std::uint64_t>(depth) - 1;
+  const std::uint64_t outer = w * (static_cast<std::uint64_t>(inputs) + 1) +
+                              static_cast<std::uint64_t>(outputs) * (w + 1);  // < 2^63
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() / 2;
+  if (hidden_layers != 0 && hidden_layer > limit / hidden_layers) return limit;
+  return outer + hidden_layers * hidden_layer;
 }
 }  // namespace
 
@@ -202,18 +221,20 @@ Model load_model(const std::string& path) {
       m.inputs <= 0 || m.outputs <= 0 || m.width <= 0 || m.depth <= 0)
     throw std::runtime_error(path + ": bad shape line");
   m.activation = parse_activation(act);
-  m.in_offset.resize(m.inputs);
-  m.in_scale.resize(m.inputs);
-  m.out_offset.resize(m.outputs);
-  m.out_scale.resize(m.outputs);
-  read_vec(is, "in_offset", m.in_offset.data(), m.inputs, path);
-  read_vec(is, "in_scale", m.in_scale.data(), m.inputs, path);
-  read_vec(is, "out_offset", m.out_offset.data(), m.outputs, path);
-  read_vec(is, "out_scale", m.out_scale.data(), m.outputs, path);
-  Model shape = make_model(m.inputs, m.outputs, m.width, m.depth, m.activation, 0);
-  std::vector<double> p(static_cast<std::size_t>(shape.param_count()));
-  read_vec(is, "params", p.data(), static_cast<Eigen::Index>(p.size()), path);
+  const std::uint64_t params = param_count_of(m.inputs, m.outputs, m.width, m.depth);
+  if (params > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+    throw std::runtime_error(path + ": shape has too many parameters");
+  auto to_eigen = [](const std::vector<double>& v) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  m.in_offset = to_eigen(read_vec(is, "in_offset", static_cast<std::uint64_t>(m.inputs), path));
+  m.in_scale = to_eigen(read_vec(is, "in_scale", static_cast<std::uint64_t>(m.inputs), path));
+  m.out_offset = to_eigen(read_vec(is, "out_offset", static_cast<std::uint64_t>(m.outputs), path));
+  m.out_scale = to_eigen(read_vec(is, "out_scale", static_cast<std::uint64_t>(m.outputs), path));
+  const std::vector<double> p = read_vec(is, "params", params, path);
   if (is >> tag) throw std::runtime_error(path + ": trailing data");
+  // Only now, with every number read, allocate the layers.
+  Model shape = make_model(m.inputs, m.outputs, m.width, m.depth, m.activation, 0);
   std::size_t k = 0;
   for (int l = 0; l <= m.depth; ++l) {
     Eigen::MatrixXd W = shape.weights[l];

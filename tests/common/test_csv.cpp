@@ -100,3 +100,13 @@ TEST_CASE("parallel_for visits each index exactly once", "[csv]") {
   parallel_for(hits.size(), 2, [&](std::size_t i) { hits[i].fetch_add(1); });
   for (auto& h : hits) REQUIRE(h.load() == 1);
 }
+
+TEST_CASE("a field with an embedded NUL is not a number", "[csv]") {
+  // Found by fuzz_csv (tests/fuzz/corpus/csv/regression_nul_in_field): strtod stops at a NUL
+  // as at the end of the text, so "9\0x" was read as 9.
+  CHECK_THROWS_AS(parse_finite(std::string("9\0x", 3), 1, "y"), CsvError);
+  std::istringstream in(std::string("9\0\n", 3));
+  CsvNumberReader r(in, {"y"});
+  std::vector<double> row;
+  CHECK_THROWS_AS(r.next(row), CsvError);
+}

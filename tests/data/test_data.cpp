@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "data/dataset.hpp"
@@ -20,6 +21,41 @@ double weighted_distance(const Pair& a, const Pair& b) {
   double s = 0;
   for (int d = 0; d < 4; ++d) s += kMarginWeights[d] * (a[d] - b[d]) * (a[d] - b[d]);
   return std::sqrt(s);
+}
+// Runs fn with the address space capped 1 GiB above what is mapped now, so that a reader that
+// sizes an allocation from a file's header fails at once (bad_alloc) instead of taking the
+// machine's memory. AddressSanitizer reserves terabytes for its shadow: there, no cap.
+template <class F>
+void with_address_space_cap(F fn) {
+#if defined(__SANITIZE_ADDRESS__)
+  fn();
+#else
+  rlimit old{};
+  REQUIRE(getrlimit(RLIMIT_AS, &old) == 0);
+  std::size_t pages = 0;
+  std::ifstream("/proc/self/statm") >> pages;
+  rlimit cap = old;
+  cap.rlim_cur = pages * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
+  if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < cap.rlim_cur) cap.rlim_cur = old.rlim_cur;
+  REQUIRE(setrlimit(RLIMIT_AS, &cap) == 0);
+  struct Restore {
+    rlimit r;
+    ~Restore() { setrlimit(RLIMIT_AS, &r); }
+  } restore{old};
+  fn();
+#endif
+}
+// The NpyError a read throws ("no error" / "not an NpyError: ..." otherwise).
+template <class F>
+std::string npy_error_of(F read) {
+  try {
+    read();
+  } catch (const NpyError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("not an NpyError: ") + e.what();
+  }
+  return "no error";
 }
 std::string temp_dir(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("fmp_test_" + std::to_string(::getpid()) + "_" + name);
@@ -143,5 +179,39 @@ TEST_CASE("npy files carry a numpy-readable header", "[data]") {
   const auto back = read_npy_f8(dir + "/a.npy", 3, SIZE_MAX, &rows);
   CHECK(rows == 2);
   CHECK(back == std::vector<double>(v, v + 6));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("npy readers refuse malformed headers with NpyError, before allocating", "[data]") {
+  // Found by fuzz_npy (tests/fuzz/corpus/npy/regression_*): shape entries went through
+  // std::stoull (std::invalid_argument on garbage, "-1" read as 2^64 - 1), a header length
+  // from the file sized a string before it was checked against the file, and a shape whose
+  // byte count wraps around 2^64 passed the size check as a small array.
+  const std::string dir = temp_dir("npy_bad");
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/bad.npy";
+  auto write_file = [&](const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  };
+  auto v1_file = [&](const std::string& shape, const std::string& descr, std::size_t data_bytes) {
+    const std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }\n";
+    std::string f = std::string("\x93NUMPY\x01\x00", 8);
+    f += static_cast<char>(dict.size() & 0xFF);
+    f += static_cast<char>(dict.size() >> 8);
+    return write_file(f + dict + std::string(data_bytes, '\0'));
+  };
+  for (const char* shape : {"(abc,)", "(-1,)", "(99999999999999999999,)", "(3 x,)"}) {
+    v1_file(shape, "|u1", 3);
+    CHECK_THAT(npy_error_of([&] { read_npy_u1(path, SIZE_MAX); }), Catch::Contains("bad shape entry"));
+  }
+  // (329406144173384851, 7) float64: 2^64 + 40 bytes, i.e. 40 modulo 2^64.
+  v1_file("(329406144173384851, 7)", "<f8", 40);
+  CHECK_THAT(npy_error_of([&] { read_npy_f8(path, 7, SIZE_MAX); }), Catch::Contains("is too large"));
+  // Version 2: a 4-byte header length, here 4 GB in a 16-byte file.
+  write_file(std::string("\x93NUMPY\x02\x00\x00\xff\xff\xff{'de", 16));
+  with_address_space_cap([&] {
+    CHECK_THAT(npy_error_of([&] { read_npy_u1(path, SIZE_MAX); }), Catch::Contains("truncated header"));
+  });
   std::filesystem::remove_all(dir);
 }

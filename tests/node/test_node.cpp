@@ -154,6 +154,32 @@ TEMPLATE_TEST_CASE("node: a goal is adopted with Horizon 0 or the node's N and r
   CHECK(r.node->counters().goal_horizon_refused == 2);
 }
 
+TEMPLATE_TEST_CASE("node: only an adopted goal refreshes the goal timeout", "[node]", double, float) {
+  // Found by fuzz_node (tests/fuzz): a refused GoalCommand restarted the timeout of the goal
+  // in use, so an expired goal still gave a fresh plan.
+  auto cfg = base_config<TestType>();
+  cfg.goal_timeout_us = 20000;
+  Rig<TestType> r(cfg);
+  r.goal(1.08, 0.6, 1, 0);  // adopted at t0
+  r.clock.t += 5000;
+  r.apex(1, 1.05, 0.3);
+  CHECK_FALSE(r.answer().first.fallback);
+  r.clock.t += 10000;
+  r.goal(1.1, 0.0, 2, 15);  // refused: a horizon this node does not plan with
+  CHECK(r.node->counters().goal_horizon_refused == 1);
+  r.clock.t += 10000;  // 25 ms after the adopted goal
+  std::size_t from = r.out.size();
+  r.apex(2, 1.05, 0.3);
+  CHECK(r.answer(from).first.fallback);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_goal);
+  // A goal that is adopted again is fresh again.
+  r.goal(1.08, 0.6, 1, 0);
+  r.clock.t += 5000;
+  from = r.out.size();
+  r.apex(3, 1.05, 0.3);
+  CHECK_FALSE(r.answer(from).first.fallback);
+}
+
 TEMPLATE_TEST_CASE("node: no goal yet gives a flagged max-margin fallback", "[node]", double, float) {
   Rig<TestType> r;
   r.apex(1, 1.05, 0.0);

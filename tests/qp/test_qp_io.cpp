@@ -69,3 +69,30 @@ TEST_CASE("qp_io errors name the file and the token", "[qp][io]") {
     CHECK_THAT(std::string(e.what()), Catch::Contains("/nonexistent/q.txt") && Catch::Contains("cannot open"));
   }
 }
+
+TEST_CASE("qp_io does not allocate from the header's counts", "[qp][io]") {
+  // Found by fuzz_qp_file (tests/fuzz/corpus/qp_file/regression_huge_n): the reader sized P
+  // from n before reading it, so a 20-byte file with n = 1e6 asked for 8 TB.
+  CHECK(error_of("BIG 1000000 0 0\n1 2 3\n").find("missing tokens: expected P") != std::string::npos);
+}
+
+TEST_CASE("qp_io refuses numbers with an embedded NUL", "[qp][io]") {
+  // The reader's strtod stopped at a NUL as at the end of the token ("1\0x" read as 1); seen
+  // in the CSV reader by fuzz_csv, the same check was here. (what() ends at the NUL it quotes,
+  // so the token index is what is checked.)
+  auto failing_token = [](const std::string& text) -> std::size_t {
+    std::istringstream in(text);
+    try {
+      fmp::host::parse_qp(in, "mem.txt");
+    } catch (const fmp::host::QpReadError& e) {
+      return e.token();
+    }
+    return 0;
+  };
+  std::string number = kGood;
+  number.replace(number.find("0.5"), 3, std::string("0.5\0x", 5));
+  CHECK(failing_token(number) == 11);  // r
+  std::string count = kGood;
+  count.replace(count.find(" 1 -1"), 2, std::string(" 1\0", 3));
+  CHECK(failing_token(count) == 3);  // m
+}

@@ -4,7 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include "train/rng.hpp"
 #include "train/train.hpp"
@@ -31,6 +35,30 @@ tr::Model random_model(Activation act, std::uint64_t seed) {
   for (auto& b : m.biases)
     for (Eigen::Index i = 0; i < b.size(); ++i) b(i) = tr::uniform(rng, -0.5, 0.5);
   return m;
+}
+
+// Runs fn with the address space capped 1 GiB above what is mapped now, so that a reader that
+// sizes an allocation from a file's header fails at once (bad_alloc) instead of taking the
+// machine's memory. AddressSanitizer reserves terabytes for its shadow: there, no cap.
+template <class F>
+void with_address_space_cap(F fn) {
+#if defined(__SANITIZE_ADDRESS__)
+  fn();
+#else
+  rlimit old{};
+  REQUIRE(getrlimit(RLIMIT_AS, &old) == 0);
+  std::size_t pages = 0;
+  std::ifstream("/proc/self/statm") >> pages;
+  rlimit cap = old;
+  cap.rlim_cur = pages * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
+  if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < cap.rlim_cur) cap.rlim_cur = old.rlim_cur;
+  REQUIRE(setrlimit(RLIMIT_AS, &cap) == 0);
+  struct Restore {
+    rlimit r;
+    ~Restore() { setrlimit(RLIMIT_AS, &r); }
+  } restore{old};
+  fn();
+#endif
 }
 
 void set_param(tr::Model& m, int index, double value) {
@@ -207,6 +235,33 @@ TEST_CASE("Model files round-trip exactly", "[train]") {
   CHECK(n.in_scale == m.in_scale);
   std::remove(path.c_str());
   CHECK_THROWS(tr::load_model(path));
+}
+
+TEST_CASE("Model files with huge shapes are refused before allocating", "[train]") {
+  // Found by fuzz_model_file (tests/fuzz/corpus/model_file/regression_*): the shape line sized
+  // the scaling vectors and every layer before a number was read, so a 40-byte file could ask
+  // for 16 GB (inputs = 2e9) or 7 GB filled with random weights (width = 30000).
+  const std::string path = std::string(FMP_BINARY_DIR) + "/test_train_huge_model.txt";
+  const std::string tail = "in_offset 0\nin_scale 1\nout_offset 0\nout_scale 1\nparams 0\n";
+  auto error_of = [&](const std::string& text) -> std::string {
+    std::ofstream(path) << text;
+    try {
+      tr::load_model(path);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    } catch (const std::exception& e) {
+      return std::string("not a runtime_error: ") + e.what();
+    }
+    return "no error";
+  };
+  with_address_space_cap([&] {
+    CHECK_THAT(error_of("fmp-mlp 1\nshape 2000000000 1 1 1 tanh\nin_offset 0\n"),
+               Catch::Contains("truncated 'in_offset'"));
+    CHECK_THAT(error_of("fmp-mlp 1\nshape 1 1 30000 2 tanh\n" + tail), Catch::Contains("truncated 'params'"));
+    CHECK_THAT(error_of("fmp-mlp 1\nshape 1 1 50000 1000 tanh\n" + tail),
+               Catch::Contains("too many parameters"));
+  });
+  std::remove(path.c_str());
 }
 
 TEST_CASE("Invalid data and settings are refused", "[train]") {

@@ -240,6 +240,7 @@ class PlannerNode {
     counters_ = NodeCounters{};
     outbox_.clear();
     has_goal_ = goal_changed_ = has_plan_ = has_last_ = false;
+    goal_rx_us_ = 0;
     predicted_ = 0;
     expected_apex_us_ = apex_period_us_ = 0;
     last_apex_real_ = false;
@@ -294,6 +295,7 @@ class PlannerNode {
         goal_ = goal;
         goal_id_ = g.goal_id;
         has_goal_ = true;
+        goal_rx_us_ = rx_time_us;  // only an adopted goal refreshes the goal timeout
         return;
       }
       case can::kPlantHeartbeatId:
@@ -382,6 +384,12 @@ class PlannerNode {
  private:
   static Scalar clamp(Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+  // The goal in use is older than goal_timeout_us. Measured from the last GoalCommand the node
+  // adopted: a refused or unused one must not keep an old goal alive.
+  bool goal_expired(std::uint64_t now) const {
+    return cfg_.goal_timeout_us > 0 && now > goal_rx_us_ && now - goal_rx_us_ > cfg_.goal_timeout_us;
+  }
+
   void start(std::uint64_t now) {
     started_ = true;
     start_us_ = now;
@@ -417,7 +425,7 @@ class PlannerNode {
     predicted_ = 0;
     FallbackReason reason = forced;
     if (reason == FallbackReason::none) {
-      if (!has_goal_ || (cfg_.goal_timeout_us > 0 && rx_goal_.e2e().timed_out(now)))
+      if (!has_goal_ || goal_expired(now))
         reason = FallbackReason::missing_goal;
       else if (!s.allFinite() || !Box::contains_state(s(0), s(1)))
         reason = FallbackReason::bad_state;
@@ -549,6 +557,7 @@ class PlannerNode {
   Decision decision_{};
   can::RxChannel<can::ApexState> rx_apex_{};
   can::RxChannel<can::GoalCommand> rx_goal_{};
+  std::uint64_t goal_rx_us_ = 0;  // reception time of the goal in use
   can::RxChannel<can::PlantHeartbeat> rx_plant_hb_{};
   can::TxChannel<can::PlannedAction> tx_action_{};
   can::TxChannel<can::PlannerStatus> tx_status_{};

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses (tests/fuzz, a clang project of its own) into build/fuzz and
+# runs each target for SECONDS on a fresh copy of its seed corpus (tests/fuzz/corpus/<target>).
+# Prints one line per target (executions, crashes); crash inputs go to
+# build/fuzz/artifacts/<target>/, full logs to build/fuzz/logs/<target>.log.
+# Exit status: 0 when every target built and ran without a crash, 1 on a crash, 2 when the
+# build (or the toolchain: clang++, libFuzzer) is missing.
+#
+# Usage: scripts/fuzz.sh SECONDS [TARGET...]     (TARGET: fuzz_csv or csv; default: all)
+# Environment: FMP_FUZZ_JOBS (build parallelism, default 2), FMP_FUZZ_RSS_MB (default 2048).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+
+all_targets=(fuzz_can_decode fuzz_node fuzz_csv fuzz_qp_file fuzz_model_file fuzz_npy)
+if [ $# -lt 1 ] || ! [[ "$1" =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ]; then
+  echo "usage: $0 SECONDS [TARGET...]   targets: ${all_targets[*]}" >&2
+  exit 2
+fi
+seconds=$1
+shift
+targets=()
+for t in "$@"; do
+  t=fuzz_${t#fuzz_}
+  if [[ " ${all_targets[*]} " != *" $t "* ]]; then
+    echo "fuzz: unknown target '$t' (known: ${all_targets[*]})" >&2
+    exit 2
+  fi
+  targets+=("$t")
+done
+[ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
+
+build=build/fuzz
+jobs=${FMP_FUZZ_JOBS:-2}
+rss_mb=${FMP_FUZZ_RSS_MB:-2048}
+start=$SECONDS
+
+if ! command -v clang++ >/dev/null; then
+  echo "fuzz: clang++ not found (apt-get install clang-14)" >&2
+  exit 2
+fi
+generator=()
+command -v ninja >/dev/null && [ ! -f "$build/CMakeCache.txt" ] && generator=(-G Ninja)
+mkdir -p "$build"
+if ! cmake -S tests/fuzz/project -B "$build" "${generator[@]}" -DCMAKE_CXX_COMPILER=clang++ \
+     >"$build/configure.log.tmp" 2>&1; then
+  cat "$build/configure.log.tmp" >&2
+  echo "fuzz: configuring $build failed" >&2
+  exit 2
+fi
+mv "$build/configure.log.tmp" "$build/configure.log"
+# Only the targets asked for: a run of one target does not wait for the others to compile.
+if ! cmake --build "$build" -j"$jobs" --target "${targets[@]}"; then
+  echo "fuzz: build failed (libFuzzer runtime missing? apt-get install libfuzzer-14-dev)" >&2
+  exit 2
+fi
+echo "fuzz: build ready after $((SECONDS - start)) s"
+
+# Per-target limits: the node replays at most 32 events (6 + 32 * 12 bytes), so longer inputs
+# only waste mutations; 40 frames per CAN input keep it at several thousand runs a second
+# (a 150 s run with 4 KiB inputs managed 2500/s).
+max_len_of() {
+  case $1 in
+    fuzz_node) echo 390 ;;
+    fuzz_can_decode) echo 524 ;;
+    *) echo 4096 ;;
+  esac
+}
+
+mkdir -p "$build/logs"
+status=0
+total_execs=0
+for t in "${targets[@]}"; do
+  corpus=$build/corpus/${t#fuzz_}
+  artifacts=$build/artifacts/$t
+  log=$build/logs/$t.log
+  rm -rf "$corpus"
+  mkdir -p "$corpus" "$artifacts"
+  cp tests/fuzz/corpus/"${t#fuzz_}"/* "$corpus"/ 2>/dev/null || true
+  before=$(find "$artifacts" -type f | wc -l)
+  # One in-process run (no -jobs/-fork: a single worker, its statistics in its own output);
+  # -timeout is per input, -rss_limit_mb also caps single allocations (malloc_limit_mb).
+  "$build/$t" "$corpus" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb="$rss_mb" \
+    -timeout=10 -max_len="$(max_len_of "$t")" -artifact_prefix="$artifacts/" >"$log" 2>&1
+  rc=$?
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  [ -z "$execs" ] && execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
+  execs=${execs:-0}
+  crashes=$(($(find "$artifacts" -type f | wc -l) - before))
+  [ $rc -ne 0 ] && [ $crashes -eq 0 ] && crashes=1  # died without saving an input
+  total_execs=$((total_execs + execs))
+  printf '%-16s %12s executions  %d crashes  (%s s, exit %d)\n' "$t" "$execs" "$crashes" "$seconds" "$rc"
+  if [ $crashes -gt 0 ]; then
+    status=1
+    grep -E -A40 'ERROR: |fuzz invariant violated|terminate called|runtime error' "$log" | head -60 >&2
+    find "$artifacts" -type f -newer "$build/configure.log" | sed 's/^/  input: /' >&2
+  fi
+done
+echo "fuzz: $total_execs executions in total, $((SECONDS - start)) s wall time"
+exit $status
