@@ -12,6 +12,7 @@
 
 #include "data/dataset.hpp"
 #include "data/npy.hpp"
+#include "../support/address_space_cap.hpp"
 
 using namespace fmp;
 using namespace fmp::data;
@@ -21,29 +22,6 @@ double weighted_distance(const Pair& a, const Pair& b) {
   double s = 0;
   for (int d = 0; d < 4; ++d) s += kMarginWeights[d] * (a[d] - b[d]) * (a[d] - b[d]);
   return std::sqrt(s);
-}
-// Runs fn with the address space capped 1 GiB above what is mapped now, so that a reader that
-// sizes an allocation from a file's header fails at once (bad_alloc) instead of taking the
-// machine's memory. AddressSanitizer reserves terabytes for its shadow: there, no cap.
-template <class F>
-void with_address_space_cap(F fn) {
-#if defined(__SANITIZE_ADDRESS__)
-  fn();
-#else
-  rlimit old{};
-  REQUIRE(getrlimit(RLIMIT_AS, &old) == 0);
-  std::size_t pages = 0;
-  std::ifstream("/proc/self/statm") >> pages;
-  rlimit cap = old;
-  cap.rlim_cur = pages * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
-  if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < cap.rlim_cur) cap.rlim_cur = old.rlim_cur;
-  REQUIRE(setrlimit(RLIMIT_AS, &cap) == 0);
-  struct Restore {
-    rlimit r;
-    ~Restore() { setrlimit(RLIMIT_AS, &r); }
-  } restore{old};
-  fn();
-#endif
 }
 // The NpyError a read throws ("no error" / "not an NpyError: ..." otherwise).
 template <class F>
@@ -210,7 +188,7 @@ TEST_CASE("npy readers refuse malformed headers with NpyError, before allocating
   CHECK_THAT(npy_error_of([&] { read_npy_f8(path, 7, SIZE_MAX); }), Catch::Contains("is too large"));
   // Version 2: a 4-byte header length, here 4 GB in a 16-byte file.
   write_file(std::string("\x93NUMPY\x02\x00\x00\xff\xff\xff{'de", 16));
-  with_address_space_cap([&] {
+  fmp::test::with_address_space_cap([&] {
     CHECK_THAT(npy_error_of([&] { read_npy_u1(path, SIZE_MAX); }), Catch::Contains("truncated header"));
   });
   std::filesystem::remove_all(dir);

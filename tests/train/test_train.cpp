@@ -12,6 +12,7 @@
 
 #include "train/rng.hpp"
 #include "train/train.hpp"
+#include "../support/address_space_cap.hpp"
 
 using fmp::Activation;
 namespace tr = fmp::train;
@@ -37,29 +38,6 @@ tr::Model random_model(Activation act, std::uint64_t seed) {
   return m;
 }
 
-// Runs fn with the address space capped 1 GiB above what is mapped now, so that a reader that
-// sizes an allocation from a file's header fails at once (bad_alloc) instead of taking the
-// machine's memory. AddressSanitizer reserves terabytes for its shadow: there, no cap.
-template <class F>
-void with_address_space_cap(F fn) {
-#if defined(__SANITIZE_ADDRESS__)
-  fn();
-#else
-  rlimit old{};
-  REQUIRE(getrlimit(RLIMIT_AS, &old) == 0);
-  std::size_t pages = 0;
-  std::ifstream("/proc/self/statm") >> pages;
-  rlimit cap = old;
-  cap.rlim_cur = pages * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
-  if (old.rlim_cur != RLIM_INFINITY && old.rlim_cur < cap.rlim_cur) cap.rlim_cur = old.rlim_cur;
-  REQUIRE(setrlimit(RLIMIT_AS, &cap) == 0);
-  struct Restore {
-    rlimit r;
-    ~Restore() { setrlimit(RLIMIT_AS, &r); }
-  } restore{old};
-  fn();
-#endif
-}
 
 void set_param(tr::Model& m, int index, double value) {
   int k = 0;
@@ -254,7 +232,7 @@ TEST_CASE("Model files with huge shapes are refused before allocating", "[train]
     }
     return "no error";
   };
-  with_address_space_cap([&] {
+  fmp::test::with_address_space_cap([&] {
     CHECK_THAT(error_of("fmp-mlp 1\nshape 2000000000 1 1 1 tanh\nin_offset 0\n"),
                Catch::Contains("truncated 'in_offset'"));
     CHECK_THAT(error_of("fmp-mlp 1\nshape 1 1 30000 2 tanh\n" + tail), Catch::Contains("truncated 'params'"));
