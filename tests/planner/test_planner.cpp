@@ -9,49 +9,12 @@
 #include <Eigen/Eigenvalues>
 
 #include "fmp/footstep_planner.hpp"
+#include "plan_checks.hpp"
 
 using namespace fmp;
 
-namespace {
-// A clock that advances by a fixed step on every reading (time budgets without real time).
-struct TickClock {
-  mutable std::uint64_t t = 0;
-  std::uint64_t step = 0;
-  std::uint64_t now_us() const { return t += step; }
-};
-
-template <typename Scalar, int N>
-void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, const Eigen::Matrix<Scalar, 2, 1>& s0,
-                const Eigen::Matrix<Scalar, 2, 1>& goal, Scalar tol) {
-  Mlp<Scalar, models::ReturnMapModel> P;
-  Mlp<Scalar, models::FailureMarginModel> M;
-  using Box = HopperBox<Scalar>;
-  REQUIRE(p.states.col(0).isApprox(s0));
-  CHECK((p.states.col(N) - goal).cwiseAbs().maxCoeff() <= tol);
-  for (int n = 0; n < N; ++n) {
-    typename Mlp<Scalar, models::ReturnMapModel>::Input in;
-    in << p.states(0, n), p.states(1, n), p.actions(0, n), p.actions(1, n);
-    typename Mlp<Scalar, models::ReturnMapModel>::Output y;
-    typename Mlp<Scalar, models::FailureMarginModel>::Output m;
-    REQUIRE(P.evaluate(in, y) == Status::solved);
-    REQUIRE(M.evaluate(in, m) == Status::solved);
-    CHECK(std::fabs(y(1) - p.states(0, n + 1)) <= tol);
-    CHECK(std::fabs(y(2) - p.states(1, n + 1)) <= tol);
-    CHECK(p.apex_x(n + 1) - p.apex_x(n) == Approx(y(0)).margin(tol));
-    if (s.margin_constraints) CHECK(m(0) >= s.epsilon - tol);
-    CHECK(p.margins(n) == Approx(m(0)).margin(tol));
-    CHECK(p.actions(0, n) >= Box::alpha_min - tol);
-    CHECK(p.actions(0, n) <= Box::alpha_max + tol);
-    CHECK(p.actions(1, n) >= Box::dL_min - tol);
-    CHECK(p.actions(1, n) <= Box::dL_max + tol);
-    CHECK(p.states(0, n + 1) >= Box::y_min - tol);
-    CHECK(p.states(0, n + 1) <= Box::y_max + tol);
-    CHECK(p.states(1, n + 1) >= Box::xd_min - tol);
-    CHECK(p.states(1, n + 1) <= Box::xd_max + tol);
-  }
-  CHECK(p.min_margin == Approx(p.margins.minCoeff()).margin(tol));
-}
-}  // namespace
+using fmp_test::check_plan;
+using fmp_test::TickClock;
 
 TEMPLATE_TEST_CASE("a solved plan satisfies dynamics, goal, margins and boxes", "[planner]", double, float) {
   using S = TestType;

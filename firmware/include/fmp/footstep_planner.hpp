@@ -660,7 +660,10 @@ class FootstepPlanner {
     const bool cached = last.x == r.x;
     for (int n = 0; n < N; ++n) {
       const Vec2 sn = nlp_.state(r.x, n);
-      const Scalar alpha = r.x(Nlp::action_index(n)), dL = r.x(Nlp::action_index(n) + 1);
+      // The SQP keeps its scaled variables within [-1, 1]; mapped back, a bound can land an ulp
+      // outside the box: the plan's actions are inside it exactly.
+      const Scalar alpha = clamp(r.x(Nlp::action_index(n)), Box::alpha_min, Box::alpha_max);
+      const Scalar dL = clamp(r.x(Nlp::action_index(n) + 1), Box::dL_min, Box::dL_max);
       out.states.col(n) = sn;
       out.actions.col(n) << alpha, dL;
       in << sn(0), sn(1), alpha, dL;
