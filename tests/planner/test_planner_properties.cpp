@@ -92,10 +92,11 @@ PlannerSettings<S> draw_settings(Draws& r, bool& valid) {
     s.sqp.stall_iters = r.below(8);
     s.sqp.armijo = S(r.uniform(1e-6, 0.4));
     s.sqp.penalty_init = S(std::pow(10.0, r.uniform(-3, 3)));
+    s.sqp.bound_push = r.below(3) ? S(r.uniform(0, 0.1)) : S(0);
     return s;
   }
   if (kind <= 6) {  // at their bounds
-    const int which = r.below(9);
+    const int which = r.below(11);
     if (which == 0) s.epsilon = r.below(2) ? S(1) : S(-1);
     if (which == 1) s.sqp.max_iter = 1;
     if (which == 2) s.restart_max_iter = s.replan_max_iter = 1;
@@ -105,17 +106,20 @@ PlannerSettings<S> draw_settings(Draws& r, bool& valid) {
     if (which == 6) s.sqp.stall_iters = 0;
     if (which == 7) s.sqp.armijo = S(0.4999);
     if (which == 8) s.epsilon = S(0);
+    if (which == 9) s.sqp.bound_push = S(0);
+    if (which == 10) s.sqp.bound_push = S(0.4999);
     return s;
   }
   valid = false;  // one invalid field
   const S nan = std::numeric_limits<S>::quiet_NaN();
-  switch (r.below(7)) {
+  switch (r.below(8)) {
     case 0: s.epsilon = nan; break;
     case 1: s.epsilon = S(1.5); break;
     case 2: s.sqp.max_iter = 0; break;
     case 3: s.sqp.armijo = S(0.5); break;
     case 4: s.sqp.tol_opt = S(0); break;
     case 5: s.sqp.penalty_init = s.sqp.penalty_max * S(2); break;
+    case 6: s.sqp.bound_push = S(0.5); break;
     default: s.replan_max_iter = 0; break;
   }
   return s;

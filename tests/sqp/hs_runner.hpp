@@ -60,7 +60,10 @@ Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol) {
   const double kkt_tol = std::is_same<S, float>::value ? 1e-2 : 1e-5;
   const double gscale = std::max(1.0, inf_norm(e.grad));
   bool ok = gl.cwiseAbs().maxCoeff() <= kkt_tol * std::max(mult, gscale);
-  // Active set: equalities, inequalities and bounds at zero (within tol) with any multiplier.
+  // The null space of the strongly active rows: equalities, and inequalities and bounds at
+  // zero (within tol) with a multiplier above tol. A weakly active one (zero multiplier) is
+  // left out: with one of them, a direction of negative curvature or its opposite keeps it
+  // satisfied, so such a point is a saddle (HS33 from its standard start stops at one).
   Eigen::Matrix<double, n, n> A = Eigen::Matrix<double, n, n>::Zero();  // rows: active gradients
   Eigen::Matrix<double, n, 1> xl, xu;
   N{}.bounds(xl, xu);
@@ -72,11 +75,11 @@ Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol) {
   const double act = std::is_same<S, float>::value ? 1e-3 : 1e-6;
   for (int i = 0; i < Def::me; ++i) add(e.JE, i);
   for (int i = 0; i < Def::mi; ++i)
-    if (e.cI(i) <= act) add(e.JI, i);
+    if (e.cI(i) <= act && lI(i) > act * mult) add(e.JI, i);
   for (int i = 0; i < n; ++i) {
-    if (std::abs(x(i) - xl(i)) <= act * std::max(1.0, std::abs(xl(i))) ||
-        std::abs(x(i) - xu(i)) <= act * std::max(1.0, std::abs(xu(i))))
-      add(Eigen::Matrix<double, n, n>::Identity(), i);
+    const bool at_bound = std::abs(x(i) - xl(i)) <= act * std::max(1.0, std::abs(xl(i))) ||
+                          std::abs(x(i) - xu(i)) <= act * std::max(1.0, std::abs(xu(i)));
+    if (at_bound && std::abs(z(i)) > act * mult) add(Eigen::Matrix<double, n, n>::Identity(), i);
   }
   Eigen::JacobiSVD<Eigen::Matrix<double, n, n>> svd(A, Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();
@@ -98,11 +101,14 @@ Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol) {
 struct Tally {
   int problems = 0, at_optimum = 0, wrong_solved = 0;
   std::string misses;  // names of the problems not at their optimum, space-separated
+  std::string not_second_order;  // names of the solved points that fail the second-order check
   Tally& operator+=(const Tally& o) {
     problems += o.problems;
     at_optimum += o.at_optimum;
     wrong_solved += o.wrong_solved;
     if (!o.misses.empty()) misses += (misses.empty() ? "" : " ") + o.misses;
+    if (!o.not_second_order.empty())
+      not_second_order += (not_second_order.empty() ? "" : " ") + o.not_second_order;
     return *this;
   }
 };
@@ -116,6 +122,8 @@ void run_def(fmp::SqpHessian mode, double tol, Tally& t) {
   t.at_optimum += o.at_optimum;
   t.wrong_solved += o.solved && !o.second_order;
   if (!o.at_optimum) t.misses += std::string(t.misses.empty() ? "" : " ") + Def::name;
+  if (o.solved && !o.second_order)
+    t.not_second_order += std::string(t.not_second_order.empty() ? "" : " ") + Def::name;
   const bool fail = !o.at_optimum || !o.second_order;
   if (fail || std::getenv("FMP_HS_VERBOSE"))
     std::printf("%-6s %-5s %-5s %-18s f %.10g (f* %.10g) viol %.2g its %d%s%s\n", Def::name,

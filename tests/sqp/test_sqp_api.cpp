@@ -143,6 +143,9 @@ TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
   s.penalty_init = 0; bad(s); s = {};
   s.armijo = 0.5; bad(s); s = {};
   s.armijo = 0; bad(s); s = {};
+  s.bound_push = -0.01; bad(s); s = {};
+  s.bound_push = 0.5; bad(s); s = {};
+  s.bound_push = nan; bad(s); s = {};
   s.qp.max_iter = 0; bad(s); s = {};
   s.tol_infeasible = -1; bad(s); s = {};
   s.tol_infeasible = nan; bad(s); s = {};

@@ -5,7 +5,8 @@
 //   float:  the same at 1e-3 on at least 90 % of them;
 //   any precision: a `solved` point is a second-order point, checked here independently of the
 //   solver (first-order KKT with the returned multipliers, and no negative curvature of the
-//   exact Lagrangian Hessian on the null space of the active constraints).
+//   exact Lagrangian Hessian on the null space of the strongly active constraints: a weakly
+//   active one, with a zero multiplier, does not hide a saddle).
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -52,7 +53,7 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 // Double misses the 1e-6 target on these, and only these (docs/design-notes.md, "SQP on the
 // Hock-Schittkowski set", gives each cause). The lists are exact: a new miss fails the test,
 // and so does a fixed one until it is taken off the list.
-//   HS16, HS33  another local minimum from the standard start (a verified second-order point;
+//   HS16        another local minimum from the standard start (a verified second-order point;
 //               Ipopt's interior path reaches the global one)
 //   HS46        BFGS only: singular Hessian at the solution, sublinear convergence, iteration cap
 //   HS56        exact only: the floored Hessian gives long steps along negative curvature; the
@@ -63,22 +64,22 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::bfgs, 1e-6);
   CHECK(t.problems == int(std::tuple_size<hs::AllProblems>::value));  // the parts cover the set
-  CHECK(t.wrong_solved == 0);
-  CHECK(t.misses == "HS16 HS116 HS33 HS46 HS106");
-  CHECK(t.at_optimum == t.problems - 5);
+  CHECK(t.not_second_order == "");  // names them on failure
+  CHECK(t.misses == "HS16 HS116 HS46 HS106");
+  CHECK(t.at_optimum == t.problems - 4);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::exact, 1e-6);
-  CHECK(t.wrong_solved == 0);
-  CHECK(t.misses == "HS16 HS33 HS56 HS106");
-  CHECK(t.at_optimum == t.problems - 4);
+  CHECK(t.not_second_order == "");  // names them on failure
+  CHECK(t.misses == "HS16 HS56 HS106");
+  CHECK(t.at_optimum == t.problems - 3);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, float, both modes: >= 90 % at the optimum (1e-3)", "[sqp][hs][float]") {
   for (const auto mode : {fmp::SqpHessian::bfgs, fmp::SqpHessian::exact}) {
     const Tally t = run_all(true, mode, 1e-3);
-    CHECK(t.wrong_solved == 0);
+    CHECK(t.not_second_order == "");
     CHECK(t.at_optimum >= (9 * t.problems + 9) / 10);
   }
 }

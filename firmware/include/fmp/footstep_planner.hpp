@@ -76,6 +76,7 @@ struct PlannerSettings {
     s.max_iter = 100;
     s.tol_infeasible = Scalar(1e-3);  // infeasibility verdicts sooner (SQP defaults: 1e-6, 6)
     s.stall_iters = 4;
+    s.bound_push = Scalar(0);  // the cold guess is already a heuristic inside the box
     // Float: the networks' rounding noise keeps the scaled stationarity near sqrt(eps).
     if (sizeof(Scalar) < sizeof(double)) {
       s.tol_opt = Scalar(1e-3);

@@ -190,6 +190,7 @@ class SqpSolver {
         return res.status = Status::bad_input;
       if (!std::isfinite(start.x(i))) return res.status = Status::bad_input;
       w.x(i) = std::min(std::max(start.x(i), w.xl(i)), w.xu(i));
+      if (!start.has_multipliers && set.bound_push > Scalar(0)) push_inside(w, set.bound_push, i);
     }
     w.lE.setZero();
     w.lI.setZero();
@@ -418,6 +419,16 @@ class SqpSolver {
  private:
   static Scalar inf() { return std::numeric_limits<Scalar>::infinity(); }
   static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
+
+  // A cold start at least kappa max(1, |bound|), and at most kappa of the interval, inside each
+  // finite bound of variable i (SqpSettings::bound_push).
+  static void push_inside(Workspace& w, Scalar kappa, int i) {
+    const Scalar width = w.xu(i) - w.xl(i);
+    if (std::isfinite(w.xl(i)))
+      w.x(i) = std::max(w.x(i), w.xl(i) + std::min(kappa * std::max(Scalar(1), std::abs(w.xl(i))), kappa * width));
+    if (std::isfinite(w.xu(i)))
+      w.x(i) = std::min(w.x(i), w.xu(i) - std::min(kappa * std::max(Scalar(1), std::abs(w.xu(i))), kappa * width));
+  }
 
   template <class P = Problem>
   static bool exact_hessian(const P& prob, Workspace& w) {

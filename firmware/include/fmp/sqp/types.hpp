@@ -82,6 +82,11 @@ struct SqpSettings {
   // saved; rejected, it costs a Hessian pass more than a values-only trial. Same iterates
   // either way.
   bool speculative_step = true;
+  // Cold starts (no multipliers): the start is moved this far inside each finite bound,
+  // relative to max(1, |bound|) and at most this fraction of the interval, as Ipopt does. A
+  // start on a bound along which the objective is flat is otherwise never moved off it, even
+  // where that bound is a saddle. 0: the start is only projected onto the bounds.
+  Scalar bound_push = Scalar(0.01);
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
 };
 
@@ -97,6 +102,7 @@ Status validate(const SqpSettings<Scalar>& s) {
       s.penalty_init > s.penalty_max)
     return Status::bad_settings;
   if (!(s.armijo > Scalar(0) && s.armijo < Scalar(0.5))) return Status::bad_settings;
+  if (!(s.bound_push >= Scalar(0) && s.bound_push < Scalar(0.5))) return Status::bad_settings;
   return validate(s.qp);
 }
 
