@@ -4,7 +4,7 @@
 //             [--noise-y SD] [--noise-xd SD] [--push STEP:DXD[,STEP:DXD...]]
 //             [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]
 //             [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]
-//             [--junk-protocol-pct P]
+//             [--junk-protocol-pct P] [--silence STEP:COUNT[,STEP:COUNT...]]
 //             [--horizon N] [--csv FILE] [--json FILE] [--no-stop] [--verbose]
 // Prints the summary; exit 0 after a completed run (the test scripts judge the numbers), 2 on a
 // bus error or when a lockstep node stopped acknowledging the bus clock, 64 on a usage error.
@@ -25,7 +25,7 @@ const char* kUsage =
     "                 [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]\n"
     "                 [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]\n"
     "                 [--junk-protocol-pct P] [--horizon N] [--track-last K] [--csv FILE] [--json FILE]\n"
-    "                 [--no-stop] [--verbose]\n"
+    "                 [--silence STEP:COUNT[,STEP:COUNT...]] [--no-stop] [--verbose]\n"
     "The aSLIP plant on a CAN bus against planner_node; host_tools/hil/plant.hpp defines the options.\n";
 }
 
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
                          {"iface", "steps", "clock", "timeout-ms", "leg-length-m", "seed", "goal-every", "goal-box",
                           "noise-y", "noise-xd", "push", "drop-pct", "corrupt-pct", "duplicate-pct", "delay-pct",
                           "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last", "delay-frames", "period-ms",
-                          "deadline-ms", "junk-per-step", "junk-protocol-pct"},
+                          "deadline-ms", "junk-per-step", "junk-protocol-pct", "silence"},
                          {"no-stop", "verbose"});
     fmp::hil::PlantConfig c;
     c.iface = args.str("iface", c.iface);
@@ -66,6 +66,17 @@ int main(int argc, char** argv) {
         double dxd = 0;
         if (std::sscanf(item.c_str(), "%ld:%lf", &step, &dxd) != 2) throw fmp::host::UsageError("--push needs STEP:DXD");
         c.pushes.emplace_back(step, dxd);
+      }
+    }
+    if (args.has("silence")) {
+      std::stringstream ss(args.str("silence"));
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        long step = -1, count = 0;
+        char tail = 0;
+        if (std::sscanf(item.c_str(), "%ld:%ld%c", &step, &count, &tail) != 2 || step < 0 || count < 1)
+          throw fmp::host::UsageError("--silence needs STEP:COUNT with STEP >= 0 and COUNT >= 1, got '" + item + "'");
+        c.faults.silences.emplace_back(step, count);
       }
     }
     c.faults.drop_pct = args.number("drop-pct", 0);

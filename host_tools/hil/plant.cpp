@@ -45,6 +45,12 @@ class FaultyBus {
   void send(const Frame& f, int kind) {
     FaultCounts& c = s_.faults[kind];
     ++c.sent;
+    if (silent_) {
+      ++c.dropped;
+      ++s_.faults_drop;
+      ++s_.silenced_frames;
+      return;
+    }
     const double r = u_(rng_) * 100.0;
     double acc = fc_.drop_pct;
     if (r < acc) { ++c.dropped; ++s_.faults_drop; return; }
@@ -92,6 +98,7 @@ class FaultyBus {
   }
   std::uint64_t next_release() const { return by_frames_ || delayed_.empty() ? ~0ull : delayed_.front().first; }
   std::mt19937& rng() { return rng_; }
+  void set_silent(bool on) { silent_ = on; }
 
  private:
   void raw(const Frame& f) {
@@ -117,6 +124,7 @@ class FaultyBus {
   std::uniform_real_distribution<double> u_{0.0, 1.0};
   PlantSummary& s_;
   std::deque<std::pair<std::uint64_t, Frame>> delayed_;
+  bool silent_ = false;
 };
 
 // Lockstep junk: random standard frames off the protocol's identifiers, or (a given share) on
@@ -329,6 +337,10 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
       goal_starts.push_back(k);
       ++S.goals;
     }
+    bool silent = false;
+    for (const auto& w : cfg.faults.silences) silent = silent || (k >= w.first && k < w.first + w.second);
+    fbus.set_silent(silent);
+    S.silenced_steps += silent;
     GoalCommand gq;  // what the node decodes (quantised)
     decode(encode(goal, 0), gq);
     fbus.send(tx_goal.make(goal), kFaultGoal);  // refreshed every step (the node ignores repeats)
@@ -433,6 +445,13 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     }
   }
   S.steps = static_cast<long>(rows.size());
+  for (const auto& w : cfg.faults.silences) {
+    const long end = w.first + w.second;
+    for (long k = w.first; k < end && k < S.steps; ++k) S.silenced_fallbacks += rows[k].answered && rows[k].fallback;
+    long k = end;
+    while (k < S.steps && !(rows[k].answered && !rows[k].fallback)) ++k;
+    S.handback_max_steps = std::max(S.handback_max_steps, k - end);
+  }
   if (cfg.stop_node) {
     ApexState stop;
     stop.mode = ApexMode::stopped;
@@ -556,10 +575,13 @@ std::string summary_json(const PlantConfig& cfg, const PlantSummary& s) {
   std::snprintf(b, sizeof b,
                 "}, \"junk\": {\"per_step\": %ld, \"protocol_pct\": %.2f, \"foreign\": %ld, \"ApexState\": %ld, "
                 "\"GoalCommand\": %ld, \"PlantHeartbeat\": %ld}, \"lockstep\": {\"period_ms\": %ld, "
-                "\"deadline_ms\": %ld, \"delay_frames\": %d, \"clock_frames\": %ld, \"ack_timeouts\": %ld}}",
+                "\"deadline_ms\": %ld, \"delay_frames\": %d, \"clock_frames\": %ld, \"ack_timeouts\": %ld}, "
+                "\"silence\": {\"windows\": %zu, \"steps\": %ld, \"frames\": %ld, \"fallback_answers\": %ld, "
+                "\"handback_max_steps\": %ld}}",
                 cfg.junk_per_step, cfg.junk_protocol_pct, s.junk_foreign, s.junk_apex, s.junk_goal, s.junk_heartbeat,
                 cfg.lockstep_period_ms, cfg.lockstep_deadline_ms, cfg.faults.delay_frames, s.clock_frames,
-                s.ack_timeouts);
+                s.ack_timeouts, cfg.faults.silences.size(), s.silenced_steps, s.silenced_frames, s.silenced_fallbacks,
+                s.handback_max_steps);
   out += b;
   return out;
 }
@@ -586,6 +608,10 @@ void print_summary(const PlantSummary& s, std::FILE* out) {
     std::fprintf(out, "plant: lockstep: %ld clock frames, %ld acknowledgement timeouts; junk sent: %ld foreign, "
                       "%ld ApexState, %ld GoalCommand, %ld PlantHeartbeat (bad CRC)\n",
                  s.clock_frames, s.ack_timeouts, s.junk_foreign, s.junk_apex, s.junk_goal, s.junk_heartbeat);
+  if (s.silenced_steps > 0)
+    std::fprintf(out, "plant: silences: %ld steps, %ld frames lost; %ld of those steps answered with a fallback; "
+                      "a fresh plan at most %ld steps after a silence ended\n",
+                 s.silenced_steps, s.silenced_frames, s.silenced_fallbacks, s.handback_max_steps);
 }
 
 }  // namespace fmp::hil

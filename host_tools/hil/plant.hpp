@@ -49,6 +49,9 @@ struct FaultConfig {
   double drop_pct = 0, corrupt_pct = 0, duplicate_pct = 0, delay_pct = 0;  // of plant frames
   double delay_ms = 5;   // real time: how long a delayed frame is held back
   int delay_frames = 3;  // lockstep: how many later frames of the step a delayed one waits for
+  // Bus-off-like silences: in steps [first, first + count) every frame the plant sends under
+  // the fault model (ApexState, GoalCommand) is lost; counted as dropped, and as silenced.
+  std::vector<std::pair<long, long>> silences;
 };
 
 // Faults injected, per message the plant sends (index: kFaultApex, kFaultGoal, kFaultHeartbeat).
@@ -96,6 +99,11 @@ struct PlantSummary {
   long faults_drop = 0, faults_corrupt = 0, faults_duplicate = 0, faults_delay = 0, frames_sent = 0;
   FaultCounts faults[kFaultMessages] = {};
   long junk_foreign = 0, junk_apex = 0, junk_goal = 0, junk_heartbeat = 0;  // lockstep junk sent
+  long silenced_frames = 0, silenced_steps = 0;
+  long silenced_fallbacks = 0;  // silenced steps the node answered anyway, with a fallback
+  // After each silence, the steps from its end to the first answer from a fresh plan; the
+  // largest over the silences (-1: no silence; the steps left when no plan came).
+  long handback_max_steps = -1;
   long clock_frames = 0;                  // lockstep: PlantHeartbeats carrying bus time
   long ack_timeouts = 0;                  // lockstep: the node did not acknowledge in time
   long send_failures = 0;

@@ -69,7 +69,16 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
                --drop-pct 5 --corrupt-pct 2 --duplicate-pct 2 --delay-pct 2 --delay-frames 3
                --junk-per-step 40 --junk-protocol-pct 5
                --noise-y 0.002 --noise-xd 0.005 --push 500:0.3,1500:-0.3,2500:0.25)
-  set_tests_properties(hil_closed_loop_nomargin hil_faults PROPERTIES
+  # Bus-off-like silences: in three windows of 3 steps every ApexState and GoalCommand the
+  # plant sends is lost. The node answers each silenced apex from its predicted state with a
+  # fallback (at most 3 in a row, its default), and plans again from the first measured apex
+  # after the silence; no fall.
+  add_test(NAME hil_silence
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} silence_1k
+            "--all-answered --max-misses 0 --exact-faults --exact-log --max-falls 0 --max-handback 1 --models ${hil_models}"
+            --node "${node_lockstep} --margin on --missing-timeout-ms 25"
+            -- --steps 1000 --seed 3 --goal-every 20 --silence 100:3,400:3,700:3)
+  set_tests_properties(hil_closed_loop_nomargin hil_faults hil_silence PROPERTIES
     LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   set_tests_properties(hil_closed_loop_margin PROPERTIES
     LABELS hil TIMEOUT 960 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

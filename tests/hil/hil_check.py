@@ -4,6 +4,7 @@ candump decode (NAME.decode.json).
   hil_check.py NAME OUT_DIR [--all-answered] [--max-misses N] [--max-miss-pct P]
                [--max-falls N] [--max-fall-pct P] [--exact-faults] [--exact-log]
                [--min-junk-fps F] [--min-rejected N] [--min-logged-share S] [--models DIR]
+               [--max-handback N]
 
 Lockstep runs (the plant owns the bus clock) are judged on what the run controls, exactly:
   --exact-faults  every fault the plant injected is seen by the node as that fault: corrupted
@@ -13,6 +14,8 @@ Lockstep runs (the plant owns the bus clock) are judged on what the run controls
   --exact-log     the candump log decodes, and its frames plus the ones candump reported
                   dropped are exactly the frames both processes sent; with no candump drops,
                   every message's count matches what was sent.
+  --max-handback  the run has silences (hil_plant --silence): every silenced step was answered
+                  with a fallback, and after each silence a fresh plan came within N steps.
 Wall-clock figures (latency, junk rate) are printed, and asserted only by the real-time
 options (--min-junk-fps, --min-logged-share), which no default test uses.
 Falls: --max-fall-pct / --max-falls are asserted only when the learned models are trained
@@ -32,6 +35,7 @@ ap.add_argument("--min-junk-fps", type=float, default=None)
 ap.add_argument("--min-rejected", type=int, default=None)
 ap.add_argument("--models", default=None)
 ap.add_argument("--min-logged-share", type=float, default=None)
+ap.add_argument("--max-handback", type=int, default=None)
 a = ap.parse_args()
 p = os.path.join(a.out, a.name)
 fails = []
@@ -112,6 +116,14 @@ if a.exact_faults:
     expect("node unexpected frames", n["unexpected"], 0)
     if A["sent"] and lost_apex == 0 and A["duplicated"] == 0 and A["delayed"] == 0:
         fails.append("--exact-faults on a run without ApexState faults")
+
+if a.max_handback is not None:
+    sil = s["silence"]
+    print(f"hil_check[{a.name}]: silences {sil}")
+    if sil["windows"] == 0 or sil["steps"] == 0: fails.append("--max-handback on a run without silences")
+    expect("silenced steps answered with a fallback", sil["fallback_answers"], sil["steps"])
+    if not 0 <= sil["handback_max_steps"] <= a.max_handback:
+        fails.append(f"a fresh plan {sil['handback_max_steps']} steps after a silence > {a.max_handback}")
 
 if a.exact_log:
     logged = d["frames"]
