@@ -484,7 +484,7 @@ margin         False drops the failure-margin constraints M(s_n, a_n) >= epsilon
 warm           True warm-starts from the previous plan of this horizon and precision made on
                this thread (receding horizon); s0 should then be the previous plan's s_1
 The other keywords override fmp::PlannerSettings; None keeps the firmware default:
-epsilon (margin threshold, [-1, 1]; default 0.01), max_iter (SQP iterations >= 1),
+epsilon (margin threshold, [-1, 1]; default: the margin model's calibrated planner_epsilon), max_iter (SQP iterations >= 1),
 hessian ('exact' or 'bfgs'), time_budget_us (0: none), tol_opt and tol_feas (> 0),
 precheck_slack (negative disables the infeasibility pre-check), restart_on_infeasible.
 An invalid value raises ValueError naming the field.)doc");

@@ -508,7 +508,9 @@ def models_match(report, *headers):
         p = header_provenance(h)
         if p.get("data_hash", "").split(":")[-1] != r.get("data_hash"):
             return False
-        if str(r.get("seed")) != p.get("seed") or not p.get("samples", "").startswith(str(r.get("samples"))):
+        # P learns from the samples before the planner-driven ones, M from all of them.
+        counts = {str(r.get("samples")), str(r.get("samples", 0) - r.get("planner_driven_samples", 0))}
+        if str(r.get("seed")) != p.get("seed") or p.get("samples", "").split(" ")[0] not in counts:
             return False
         if "'%s'" % r.get("configuration") not in p.get("pipeline", ""):
             return False
@@ -538,8 +540,10 @@ def sec_models(d):
     rm, m = r["return_map"], r["margin"]
     t = rm["fresh_test"]
     o += ["",
-          "- Data: %s samples (%s uniform, %s on the failure boundary), configuration `%s`, seed %s, data hash `%s`." %
+          "- Data: %s samples (%s uniform, %s on the failure boundary%s), configuration `%s`, seed %s, data hash `%s`." %
           (format(r["samples"], ","), format(r["uniform_samples"], ","), format(r["boundary_samples"], ","),
+           (", %s from planner-driven aggregation" % format(r["planner_driven_samples"], ","))
+           if r.get("planner_driven_samples") else "",
            r["configuration"], r["seed"], r["data_hash"]),
           "- Return map P (%s) on %s fresh valid samples: weighted RMS %.4f (RMS dx %.4f, y' %.4f, xd' %.4f); "
           "weighted error per sample median %.4f, 99th percentile %.4f." %
@@ -553,6 +557,18 @@ def sec_models(d):
     if at05:
         line += "; at ε = 0.05: precision %.1f %%, inclusion %.1f %%" % (100 * at05["precision"], 100 * at05["inclusion"])
     o.append(line + ". The paper reports 97 % / 59 % at ε = 0.05.")
+    agg = r.get("aggregation")
+    if agg and agg.get("per_round"):
+        o.append("- Planner-driven aggregation, %d rounds at ε = %g; per round (0 = before it), on %d held-out "
+                 "N = 4 tasks at ε = 0.01, solved / invalid plans: %s." %
+                 (agg["rounds"], agg["epsilon"], agg["per_round"][0]["heldout_tasks"],
+                  ", ".join("%d / %d" % (q["heldout_solved"], q["heldout_invalid"]) for q in agg["per_round"])))
+    cal = r.get("calibration")
+    if cal:
+        o.append("- Margin threshold calibrated on those held-out plans: `planner_epsilon` = %g (invalid plans in "
+                 "at most %g %% of each objective's tasks); invalid plans per ε: %s." %
+                 (cal["planner_epsilon"], 100 * cal["max_invalid"],
+                  ", ".join("%g: %d" % (e["epsilon"], e["invalid"]) for e in cal["sweep"])))
     o.append("- Pipeline time %.0f s." % r["seconds"])
     return "\n".join(o) + "\n"
 

@@ -79,6 +79,10 @@ std::string export_header(const train::Model& model, const ExportOptions& opt) {
   model.validate();
   if (!is_identifier(opt.struct_name))
     throw std::invalid_argument("export: struct_name is not a C++ identifier");
+  for (const auto& kv : opt.constants) {
+    if (!is_identifier(kv.first)) throw std::invalid_argument("export: constant name '" + kv.first + "' is not a C++ identifier");
+    if (!std::isfinite(kv.second)) throw std::invalid_argument("export: constant '" + kv.first + "' is not finite");
+  }
   {
     std::string ns = opt.name_space;
     std::size_t pos = 0;
@@ -195,8 +199,10 @@ std::string export_header(const train::Model& model, const ExportOptions& opt) {
       for (int j = 0; j < I; ++j) os << (k || j ? ", " : "") << format_double(J(k, j));
     os << "},\n";
   }
-  os << "  };\n\n"
-     << "  static constexpr int provenance_count = " << prov.size() << ";\n"
+  os << "  };\n\n";
+  for (const auto& kv : opt.constants) os << "  static constexpr double " << kv.first << " = " << format_double(kv.second) << ";\n";
+  if (!opt.constants.empty()) os << "\n";
+  os << "  static constexpr int provenance_count = " << prov.size() << ";\n"
      << "  static constexpr const char* provenance[provenance_count][2] = {\n";
   for (const auto& kv : prov) os << "      {" << quote(kv.first) << ", " << quote(kv.second) << "},\n";
   os << "  };\n};\n\n}  // namespace " << opt.name_space << "\n";

@@ -22,6 +22,9 @@ struct ExportOptions {
   std::vector<std::string> output_names;
   // Key/value provenance in the given order (seed, samples, metrics, data hash, version...).
   std::vector<std::pair<std::string, std::string>> provenance;
+  // Named constants written as `static constexpr double NAME = value;` (e.g. the margin
+  // threshold calibrated for the planner). Names must be identifiers; values finite.
+  std::vector<std::pair<std::string, double>> constants;
   // Self-test inputs, one per row. Empty: self_test_count points drawn uniformly from
   // in_offset +- sqrt(3) in_scale (the box a uniform training set standardises to) with
   // a std::mt19937_64 seeded with self_test_seed.

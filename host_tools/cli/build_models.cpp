@@ -1,6 +1,8 @@
 // build_models: the learned-models pipeline of issue 3 on the command line.
 //   build_models [--config tiny|default|full] [--out DIR] [--export-to DIR] [--seed S]
 //                [--samples N] [--activation relu|tanh|softplus|silu] [--threads N]
+//                [--boundary-fraction F] [--aggregation-rounds R] [--aggregation-fraction F]
+//                [--aggregation-epsilon E]
 //                [--no-compare] [--quiet]
 #include <filesystem>
 #include <iostream>
@@ -15,7 +17,8 @@ namespace {
 const char* kUsage =
     "usage: build_models [--config tiny|default|full] [--out DIR] [--export-to DIR]\n"
     "       [--seed S] [--samples N] [--activation relu|tanh|softplus|silu] [--threads N]\n"
-    "       [--time-limit S (0: none)] [--no-compare] [--quiet]\n"
+    "       [--time-limit S (0: none)] [--boundary-fraction F] [--aggregation-rounds R]\n"
+    "       [--aggregation-fraction F] [--aggregation-epsilon E] [--no-compare] [--quiet]\n"
     "Samples, labels and trains the return map P and the failure margin M, writes DIR/report.md\n"
     "and, with --export-to, the generated model headers.\n";
 
@@ -42,7 +45,8 @@ void require_writable_dir(const std::string& dir, const char* option) {
 int main(int argc, char** argv) {
   return fmp::host::run_tool("build_models", kUsage, argc, argv, [&] {
     fmp::host::Args args(argc, argv, 1,
-                         {"config", "out", "export-to", "seed", "samples", "activation", "threads", "time-limit"},
+                         {"config", "out", "export-to", "seed", "samples", "activation", "threads", "time-limit",
+                          "boundary-fraction", "aggregation-rounds", "aggregation-fraction", "aggregation-epsilon"},
                          {"no-compare", "quiet"});
     auto c = as_usage([&] { return fmp::models::preset(args.str("config", "default")); });
     c.out_dir = args.str("out", "out/models");
@@ -57,6 +61,26 @@ int main(int argc, char** argv) {
       if (!(t >= 0)) throw fmp::host::UsageError("--time-limit must be >= 0 (0: no limit)");
       c.return_map.time_limit_s = c.margin.time_limit_s = t;
     }
+    if (args.has("boundary-fraction")) {
+      c.boundary_fraction = args.number("boundary-fraction", 0);
+      if (!(c.boundary_fraction >= 0 && c.boundary_fraction < 1))
+        throw fmp::host::UsageError("--boundary-fraction must be in [0, 1)");
+    }
+    c.aggregation_rounds = static_cast<int>(args.integer("aggregation-rounds", c.aggregation_rounds, 0, 20));
+    if (args.has("aggregation-fraction")) {
+      c.aggregation_fraction = args.number("aggregation-fraction", 0);
+      if (!(c.aggregation_fraction >= 0 && c.aggregation_fraction < 1))
+        throw fmp::host::UsageError("--aggregation-fraction must be in [0, 1)");
+    }
+    if (!(c.boundary_fraction + c.aggregation_fraction < 1))
+      throw fmp::host::UsageError("--boundary-fraction plus --aggregation-fraction must be below 1 (the rest is uniform data)");
+    if (args.has("aggregation-epsilon")) {
+      c.aggregation_epsilon = args.number("aggregation-epsilon", 0);
+      if (!(c.aggregation_epsilon >= -1 && c.aggregation_epsilon <= 1))
+        throw fmp::host::UsageError("--aggregation-epsilon must be in [-1, 1]");
+    }
+    if (c.aggregation_rounds > 0 && c.aggregation_fraction <= 0)
+      throw fmp::host::UsageError("--aggregation-rounds needs --aggregation-fraction > 0 (the configuration has none)");
     if (args.has("activation"))
       c.return_map.activation = c.margin.activation =
           as_usage([&] { return fmp::train::parse_activation(args.str("activation")); });
@@ -66,6 +90,10 @@ int main(int argc, char** argv) {
     require_writable_dir(c.export_dir, "--export-to");
     c.regenerate_command = "build/host/bin/build_models --config " + c.name + " --seed " + std::to_string(c.seed) +
                            (args.has("activation") ? " --activation " + args.str("activation") : "") +
+                           (args.has("boundary-fraction") ? " --boundary-fraction " + args.str("boundary-fraction") : "") +
+                           (args.has("aggregation-rounds") ? " --aggregation-rounds " + args.str("aggregation-rounds") : "") +
+                           (args.has("aggregation-fraction") ? " --aggregation-fraction " + args.str("aggregation-fraction") : "") +
+                           (args.has("aggregation-epsilon") ? " --aggregation-epsilon " + args.str("aggregation-epsilon") : "") +
                            " --export-to firmware/models";
     const auto r = fmp::models::run_pipeline(c);
     fmp::models::write_report(c, r);

@@ -186,6 +186,49 @@ void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const
   }
 }
 
+std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, int bisections,
+                                 const sim::Params& params, unsigned threads) {
+  if (bisections < 0) throw std::invalid_argument("bisections must be >= 0");
+  if (anchors.empty()) return 0;
+  std::vector<Pair> valid, invalid;
+  for (std::size_t i = 0; i < ds.size(); ++i) (ds.valid(i) ? valid : invalid).push_back(ds.inputs[i]);
+  const ClassDistance to_valid(valid), to_invalid(invalid);
+  const std::size_t base = ds.size(), per = 1 + static_cast<std::size_t>(bisections);
+  const std::size_t add = anchors.size() * per;
+  ds.inputs.resize(base + add);
+  ds.status.resize(base + add);
+  ds.next.resize(base + add);
+  host::parallel_for(anchors.size(), threads, [&](std::size_t a) {
+    const std::size_t first = base + a * per;
+    ds.inputs[first] = anchors[a];
+    simulate_into(ds, first, params);
+    const bool from_valid = ds.valid(first);
+    const auto& other = from_valid ? invalid : valid;
+    if (other.empty()) {  // nothing to bisect towards: repeat the anchor's neighbourhood
+      for (std::size_t b = 1; b < per; ++b) {
+        ds.inputs[first + b] = anchors[a];
+        simulate_into(ds, first + b, params);
+      }
+      return;
+    }
+    std::size_t j = 0;
+    (from_valid ? to_invalid : to_valid).distance(anchors[a], &j);
+    Pair in = anchors[a], out = other[j];
+    for (std::size_t b = 1; b < per; ++b) {
+      Pair mid;
+      for (int d = 0; d < 4; ++d) mid[d] = 0.5 * (in[d] + out[d]);
+      ds.inputs[first + b] = mid;
+      simulate_into(ds, first + b, params);
+      (ds.valid(first + b) == from_valid ? in : out) = mid;
+    }
+  });
+  std::size_t failed = 0;
+  for (std::size_t a = 0; a < anchors.size(); ++a) failed += !ds.valid(base + a * per);
+  ds.adaptive_count += add;
+  ds.planned_count += add;
+  return failed;
+}
+
 // ---- storage
 void save_dataset(const std::string& dir, const Dataset& ds, const sim::Params& params) {
   std::filesystem::create_directories(dir);
@@ -201,6 +244,7 @@ void save_dataset(const std::string& dir, const Dataset& ds, const sim::Params& 
   j["seed"] = ds.seed;
   j["uniform_count"] = ds.uniform_count;
   j["adaptive_count"] = ds.adaptive_count;
+  j["planned_count"] = ds.planned_count;
   j["labelled"] = !ds.margin.empty();
   j["hash"] = ds.hash();
   using B = sim::Box;
@@ -238,6 +282,8 @@ Dataset load_dataset(const std::string& dir) {
     ds.seed = j.at("seed").get<std::uint64_t>();
     ds.uniform_count = j.at("uniform_count").get<std::size_t>();
     ds.adaptive_count = j.at("adaptive_count").get<std::size_t>();
+    ds.planned_count = j.value("planned_count", std::size_t{0});  // absent in datasets before issue 15
+    if (ds.planned_count > ds.adaptive_count) throw std::runtime_error("planned_count exceeds adaptive_count");
   } catch (const std::exception& e) {
     throw std::runtime_error(meta_path + ": " + e.what());
   }

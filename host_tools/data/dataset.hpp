@@ -28,6 +28,7 @@ struct Dataset {
   std::uint64_t seed = 0;
   std::size_t uniform_count = 0;     // the first uniform_count samples are uniform
   std::size_t adaptive_count = 0;    // the rest were placed near the boundary
+  std::size_t planned_count = 0;     // of those, how many by planner-driven aggregation
 
   std::size_t size() const { return inputs.size(); }
   bool valid(std::size_t i) const { return status[i] == static_cast<std::uint8_t>(sim::StepStatus::valid); }
@@ -49,6 +50,13 @@ Dataset sample_uniform(std::size_t n, std::uint64_t seed, const sim::Params& par
 // `bisections` times; every midpoint simulated is kept.
 void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const sim::Params& params,
                           unsigned threads);
+
+// Planner-driven aggregation (issue 15): every anchor (a state-action pair a plan used) is
+// simulated, then the segment from it to its nearest opposite-class sample is bisected
+// `bisections` times; all 1 + bisections points per anchor are kept. Returns the number of
+// anchors that failed in simulation.
+std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, int bisections,
+                                 const sim::Params& params, unsigned threads);
 
 // Signed distance of each sample to the other class (positive valid), weighted norm.
 void label_margins(Dataset& ds, unsigned threads);

@@ -10,6 +10,7 @@
 
 #include "common/csv.hpp"
 #include "export/exporter.hpp"
+#include "models/aggregation.hpp"
 
 namespace fmp::models {
 
@@ -52,19 +53,38 @@ train::TrainResult train_margin(const data::Dataset& ds, const train::TrainConfi
 }
 
 std::string fmt(double v) { return host::format_double(v); }
+// For text a person reads (logs, provenance lines): 4 significant digits.
+std::string short_num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
+// `with_planned`: whether the model learned from the planner-driven samples (M) or only from the
+// uniform and boundary samples before them (P).
 std::vector<std::pair<std::string, std::string>> provenance(const PipelineConfig& c, const data::Dataset& ds,
-                                                            const train::TrainResult& r) {
-  return {{"pipeline", "host_tools/models (issue 3), configuration '" + c.name + "'"},
-          {"seed", std::to_string(c.seed)},
-          {"samples", std::to_string(ds.size()) + " (" + std::to_string(ds.uniform_count) + " uniform + " +
-                          std::to_string(ds.adaptive_count) + " boundary)"},
-          {"data_hash", "fnv1a64:" + ds.hash()},
-          {"activation", to_string(r.model.activation)},
-          {"epochs", std::to_string(r.epochs) + " (best " + std::to_string(r.best_epoch) + ", " +
-                         train::to_string(r.stop) + ")"},
-          {"test_weighted_rms", fmt(r.test.weighted_rms_total)},
-          {"project_version", FMP_VERSION}};
+                                                            const train::TrainResult& r, bool with_planned) {
+  std::string planned;
+  if (ds.planned_count > 0)
+    planned = with_planned ? " + " + std::to_string(ds.planned_count) + " planner-driven"
+                           : "; not the " + std::to_string(ds.planned_count) + " planner-driven that follow them";
+  std::vector<std::pair<std::string, std::string>> p = {
+      {"pipeline", "host_tools/models (issue 3), configuration '" + c.name + "'"},
+      {"seed", std::to_string(c.seed)},
+      {"samples", std::to_string(with_planned ? ds.size() : ds.size() - ds.planned_count) + " (" +
+                      std::to_string(ds.uniform_count) + " uniform + " +
+                      std::to_string(ds.adaptive_count - ds.planned_count) + " boundary" + planned + ")"},
+      {"data_hash", "fnv1a64:" + ds.hash()},
+      {"activation", to_string(r.model.activation)},
+      {"epochs", std::to_string(r.epochs) + " (best " + std::to_string(r.best_epoch) + ", " +
+                     train::to_string(r.stop) + ")"},
+      {"test_weighted_rms", fmt(r.test.weighted_rms_total)},
+      {"project_version", FMP_VERSION}};
+  if (c.aggregation_rounds > 0)
+    p.insert(p.begin() + 3, {"aggregation", std::to_string(c.aggregation_rounds) + " rounds at eps " +
+                                                fmt(c.aggregation_epsilon) + " (horizon " +
+                                                std::to_string(kAggregationHorizon) + ")"});
+  return p;
 }
 }  // namespace
 
@@ -77,13 +97,19 @@ PipelineConfig preset(const std::string& name) {
     c.return_map = base_train(c.seed, 40, 0);
     c.margin = base_train(c.seed + 1, 40, 0);
     c.return_map.width = c.margin.width = 16;
+    c.aggregation_rounds = 1;
+    c.aggregation_fraction = 0.1;
+    c.heldout_tasks = 500;
   } else if (name == "default") {
     // The main job's configuration: capped epochs (no time limit), so the result is the same
-    // on any machine; about 5 minutes on this 2-core machine.
+    // on any machine.
     c.samples = 300000;
     c.test_samples = 100000;
     c.return_map = base_train(c.seed, 200, 0);
     c.margin = base_train(c.seed + 1, 40, 0);
+    c.aggregation_rounds = 2;  // the full pipeline's shape, smaller
+    c.aggregation_fraction = 0.1;
+    c.aggregation_epsilon = 0.0;
   } else if (name == "full") {
     // The configuration of the committed models (firmware/models).
     c.samples = 1000000;
@@ -91,6 +117,11 @@ PipelineConfig preset(const std::string& name) {
     c.compare_uniform_only = false;
     c.return_map = base_train(c.seed, 300, 0);
     c.margin = base_train(c.seed + 1, 60, 0);
+    // 150000 of the million from three rounds of planner-driven aggregation at eps 0, where
+    // the planner leans on the margin hardest (docs/design-notes.md, "Planner-driven aggregation").
+    c.aggregation_rounds = 3;
+    c.aggregation_fraction = 0.15;
+    c.aggregation_epsilon = 0.0;
   } else {
     throw std::invalid_argument("unknown configuration '" + name + "' (tiny, default, full)");
   }
@@ -138,47 +169,23 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
   };
 
   // 1. Data: uniform + boundary samples, labelled.
+  if (c.aggregation_rounds < 0 || !(c.aggregation_fraction >= 0 && c.aggregation_fraction < 1) ||
+      !(c.boundary_fraction >= 0 && c.boundary_fraction + c.aggregation_fraction < 1))
+    throw std::invalid_argument("aggregation_rounds must be >= 0 and boundary + aggregation fractions < 1");
   const std::size_t boundary = static_cast<std::size_t>(c.boundary_fraction * double(c.samples));
+  const std::size_t aggregated =
+      c.aggregation_rounds > 0 ? static_cast<std::size_t>(c.aggregation_fraction * double(c.samples)) : 0;
   data::Dataset& ds = res.training_data;
-  ds = data::sample_uniform(c.samples - boundary, c.seed, params, c.threads);
+  ds = data::sample_uniform(c.samples - boundary - aggregated, c.seed, params, c.threads);
   data::add_boundary_samples(ds, boundary, c.bisections, params, c.threads);
   data::label_margins(ds, c.threads);
-  data::save_dataset(c.out_dir + "/data", ds, params);
   {
     const auto n = ds.counts();
     log("data: " + std::to_string(ds.size()) + " samples (" + std::to_string(ds.uniform_count) + " uniform, " +
         std::to_string(ds.adaptive_count) + " boundary), " + std::to_string(n[0]) + " valid");
   }
 
-  // 2. P on valid samples, M on all.
-  std::vector<std::size_t> valid_rows;
-  for (std::size_t i = 0; i < ds.size(); ++i)
-    if (ds.valid(i)) valid_rows.push_back(i);
-  {
-    Eigen::MatrixXd X = to_matrix(ds.inputs, valid_rows);
-    Eigen::MatrixXd Y(X.rows(), 3);
-    for (std::size_t r = 0; r < valid_rows.size(); ++r)
-      for (int k = 0; k < 3; ++k) Y(static_cast<Eigen::Index>(r), k) = ds.next[valid_rows[r]][static_cast<std::size_t>(k)];
-    log("training the return map P on " + std::to_string(X.rows()) + " valid samples");
-    auto cfg = c.return_map;
-    cfg.threads = static_cast<int>(c.threads);
-    res.return_map = train::train(X, Y, cfg);
-  }
-  log("training the failure margin M on " + std::to_string(ds.size()) + " samples");
-  {
-    auto cfg = c.margin;
-    cfg.threads = static_cast<int>(c.threads);
-    res.margin = train_margin(ds, cfg);
-    if (c.compare_uniform_only) {
-      data::Dataset du = data::sample_uniform(c.samples, c.seed, params, c.threads);
-      data::label_margins(du, c.threads);
-      log("training M on uniform-only data of the same size, for comparison");
-      res.margin_uniform_only = train_margin(du, cfg);
-      res.has_uniform_only = true;
-    }
-  }
-
-  // 3. Judge both on fresh samples never used in training.
+  // Fresh uniform samples, never trained on, judge every round's models.
   const data::Dataset test = data::sample_uniform(c.test_samples, c.seed * 7919 + 104729, params, c.threads);
   const Eigen::MatrixXd Xt = to_matrix(test.inputs, all_rows(test.size()));
   std::vector<bool> truth(test.size());
@@ -192,6 +199,136 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
     curve = margin_quality(p, truth, eps);
     chosen = choose_epsilon(curve, 0.99);
   };
+
+  // 2. P on valid samples, M on all.
+  // P is trained once, on the uniform and boundary samples only: planner-driven samples
+  // crowd the failure boundary, where P is not used, and cost it accuracy along the plans
+  // (docs/design-notes.md, "Planner-driven aggregation").
+  {
+    std::vector<std::size_t> valid_rows;
+    for (std::size_t i = 0; i < ds.size(); ++i)
+      if (ds.valid(i)) valid_rows.push_back(i);
+    Eigen::MatrixXd X = to_matrix(ds.inputs, valid_rows);
+    Eigen::MatrixXd Y(X.rows(), 3);
+    for (std::size_t r = 0; r < valid_rows.size(); ++r)
+      for (int k = 0; k < 3; ++k)
+        Y(static_cast<Eigen::Index>(r), k) = ds.next[valid_rows[r]][static_cast<std::size_t>(k)];
+    log("training the return map P on " + std::to_string(X.rows()) + " valid samples");
+    auto cfg = c.return_map;
+    cfg.threads = static_cast<int>(c.threads);
+    res.return_map = train::train(X, Y, cfg);
+  }
+  auto retrain_margin = [&] {
+    log("training the failure margin M on " + std::to_string(ds.size()) + " samples");
+    auto cfg = c.margin;
+    cfg.threads = static_cast<int>(c.threads);
+    res.margin = train_margin(ds, cfg);
+  };
+  retrain_margin();
+
+  // 2b. Planner-driven aggregation rounds, each judged before the next.
+  const double plan_epsilon = c.heldout_epsilon;
+  auto judge_round = [&](RoundQuality& q) {
+    std::vector<MarginQuality> curve;
+    judge(res.margin.model, curve, q.chosen);
+    q.at_plan_epsilon = margin_quality(
+        [&] {
+          const Eigen::MatrixXd pred = res.margin.model.predict(Xt);
+          return std::vector<double>(pred.data(), pred.data() + pred.size());
+        }(),
+        truth, {plan_epsilon})[0];
+    q.samples = ds.size();
+    q.planned_samples = ds.planned_count;
+    if (c.heldout_tasks > 0) {
+      const std::uint64_t heldout_seed = c.seed * 0x9E3779B97F4A7C15ULL + 0xA66;
+      const PlannedTasks h =
+          plan_tasks(res.return_map.model, res.margin.model, c.heldout_tasks, plan_epsilon, heldout_seed, c.threads);
+      q.heldout_tasks = h.tasks;
+      q.heldout_solved = h.solved;
+      q.heldout_invalid = h.invalid;
+      q.calibrated_epsilon = c.calibration_epsilons.empty() ? plan_epsilon : c.calibration_epsilons.back();
+      bool chosen = false;
+      for (double e : c.calibration_epsilons) {
+        const PlannedTasks t = e == plan_epsilon ? h
+                                                 : plan_tasks(res.return_map.model, res.margin.model, c.heldout_tasks,
+                                                              e, heldout_seed, c.threads);
+        double worst = 0;
+        for (int o = 0; o < 2; ++o)
+          if (t.tasks_by_objective[o] > 0)
+            worst = std::max(worst, double(t.invalid_by_objective[o]) / double(t.tasks_by_objective[o]));
+        q.sweep.push_back({e, t.tasks, t.solved, t.invalid, worst});
+        if (!chosen && worst <= c.calibration_max_invalid) {
+          q.calibrated_epsilon = e;
+          chosen = q.calibration_met = true;
+        }
+      }
+    }
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "round %d: M precision %.2f %%, inclusion %.2f %% at eps %.4g; held-out plans solved %zu, "
+                  "invalid %zu of %zu",
+                  q.round, 100 * q.at_plan_epsilon.precision, 100 * q.at_plan_epsilon.inclusion, plan_epsilon,
+                  q.heldout_solved, q.heldout_invalid, q.heldout_tasks);
+    log(line);
+    std::string sweep = "round " + std::to_string(q.round) + " eps sweep (solved/invalid):";
+    for (const auto& e : q.sweep)
+      sweep += " " + short_num(e.epsilon) + ": " + std::to_string(e.solved) + "/" + std::to_string(e.invalid) + " (worst " +
+               short_num(100 * e.worst_invalid_share) + " %)";
+    log(sweep + "; calibrated eps " + short_num(q.calibrated_epsilon) +
+        (q.calibration_met ? "" : " (no candidate meets the invalid-share target)"));
+  };
+  if (c.aggregation_rounds > 0 || c.heldout_tasks > 0) {
+    RoundQuality q0;
+    judge_round(q0);
+    res.rounds.push_back(q0);
+  }
+  std::size_t aggregated_so_far = 0;
+  for (int round = 1; round <= c.aggregation_rounds; ++round) {
+    const std::size_t quota = aggregated * static_cast<std::size_t>(round) / static_cast<std::size_t>(c.aggregation_rounds) -
+                              aggregated_so_far;
+    const std::size_t per_anchor = 1 + static_cast<std::size_t>(c.bisections);
+    const std::size_t anchors_wanted = quota / per_anchor;
+    RoundQuality q;
+    q.round = round;
+    std::vector<data::Pair> anchors;
+    // Plan in chunks of fresh tasks until there are enough planned pairs (capped: a model
+    // that solves almost nothing ends the round with what it has).
+    constexpr std::size_t kChunk = 1000;
+    for (std::size_t chunk = 0; anchors.size() < anchors_wanted && chunk < 64; ++chunk) {
+      const PlannedTasks t = plan_tasks(res.return_map.model, res.margin.model, kChunk, c.aggregation_epsilon,
+                                        (c.seed * 1000003ULL + static_cast<std::uint64_t>(round)) * 4099ULL + chunk,
+                                        c.threads);
+      q.aggregation_tasks += t.tasks;
+      q.aggregation_solved += t.solved;
+      q.aggregation_invalid += t.invalid;
+      for (const auto& p : t.pairs) {
+        if (anchors.size() == anchors_wanted) break;
+        anchors.push_back(p);
+      }
+    }
+    q.anchors = anchors.size();
+    q.anchors_failed = data::add_anchored_samples(ds, anchors, c.bisections, params, c.threads);
+    aggregated_so_far += anchors.size() * per_anchor;
+    data::label_margins(ds, c.threads);
+    log("aggregation round " + std::to_string(round) + ": " + std::to_string(anchors.size()) + " planned pairs from " +
+        std::to_string(q.aggregation_solved) + " solved of " + std::to_string(q.aggregation_tasks) + " tasks, " +
+        std::to_string(q.anchors_failed) + " of them fail in the simulator");
+    retrain_margin();
+    judge_round(q);
+    res.rounds.push_back(q);
+  }
+  data::save_dataset(c.out_dir + "/data", ds, params);
+  if (c.compare_uniform_only) {
+    data::Dataset du = data::sample_uniform(c.samples, c.seed, params, c.threads);
+    data::label_margins(du, c.threads);
+    log("training M on uniform-only data of the same size, for comparison");
+    auto cfg = c.margin;
+    cfg.threads = static_cast<int>(c.threads);
+    res.margin_uniform_only = train_margin(du, cfg);
+    res.has_uniform_only = true;
+  }
+
+  // 3. Judge the final models on fresh samples never used in training.
   judge(res.margin.model, res.quality, res.chosen);
   if (res.has_uniform_only) judge(res.margin_uniform_only.model, res.quality_uniform_only, res.chosen_uniform_only);
   {
@@ -229,17 +366,33 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
     p.description = "The learned return map P(y, xd, alpha, dL) -> (dx, y', xd') of spec §6.";
     p.input_names = {"y", "xd", "alpha", "dL"};
     p.output_names = {"dx", "y1", "xd1"};
-    p.provenance = provenance(c, ds, res.return_map);
+    p.provenance = provenance(c, ds, res.return_map, false);
     codegen::ExportOptions m = p;
     m.struct_name = "FailureMarginModel";
     m.model_name = "failure_margin";
     m.description = "The learned failure margin M(y, xd, alpha, dL) of spec §6: a signed weighted distance "
                     "to the failure set, positive where the step is valid.";
     m.output_names = {"margin"};
-    m.provenance = provenance(c, ds, res.margin);
+    m.provenance = provenance(c, ds, res.margin, true);
     m.provenance.push_back({"chosen_epsilon", fmt(res.chosen.epsilon)});
     m.provenance.push_back({"precision_at_epsilon", fmt(res.chosen.precision)});
     m.provenance.push_back({"inclusion_at_epsilon", fmt(res.chosen.inclusion)});
+    // The planner's default threshold (PlannerSettings::epsilon), calibrated on planned pairs.
+    const bool calibrated = !res.rounds.empty() && !res.rounds.back().sweep.empty();
+    m.constants.push_back({"planner_epsilon", calibrated ? res.rounds.back().calibrated_epsilon : c.heldout_epsilon});
+    if (calibrated) {
+      const RoundQuality& q = res.rounds.back();
+      std::string sweep;
+      for (const auto& e : q.sweep)
+        sweep += (sweep.empty() ? "" : ", ") + short_num(e.epsilon) + ": " + std::to_string(e.invalid) + "/" +
+                 std::to_string(e.tasks) + " (worst objective " + short_num(100 * e.worst_invalid_share) + " %)";
+      m.provenance.push_back({"planner_epsilon_calibration",
+                              "smallest eps with held-out N=" + std::to_string(kAggregationHorizon) +
+                                  " plans invalid in <= " + short_num(100 * c.calibration_max_invalid) +
+                                  " % of each objective's tasks" +
+                                  (q.calibration_met ? "" : " (not met: the largest candidate)") +
+                                  "; invalid/tasks per eps: " + sweep});
+    }
     const std::string rp = root + "/fmp/models/return_map.hpp", mp = root + "/fmp/models/failure_margin.hpp";
     codegen::write_file(rp, codegen::export_header(res.return_map.model, p));
     codegen::write_file(mp, codegen::export_header(res.margin.model, m));

@@ -151,7 +151,8 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
   j["seed"] = c.seed;
   j["samples"] = r.training_data.size();
   j["uniform_samples"] = r.training_data.uniform_count;
-  j["boundary_samples"] = r.training_data.adaptive_count;
+  j["boundary_samples"] = r.training_data.adaptive_count - r.training_data.planned_count;
+  j["planner_driven_samples"] = r.training_data.planned_count;
   j["data_hash"] = r.training_data.hash();
   j["seconds"] = r.seconds;
   auto split = [](const train::SplitMetrics& m) {
@@ -181,6 +182,42 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
         {"chosen", {{"epsilon", r.chosen_uniform_only.epsilon}, {"precision", r.chosen_uniform_only.precision},
                     {"inclusion", r.chosen_uniform_only.inclusion}}},
         {"curve", curve(r.quality_uniform_only)}};
+  if (!r.rounds.empty()) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const auto& q : r.rounds)
+      a.push_back({{"round", q.round},
+                   {"samples", q.samples},
+                   {"planner_driven_samples", q.planned_samples},
+                   {"precision_at_plan_epsilon", q.at_plan_epsilon.precision},
+                   {"inclusion_at_plan_epsilon", q.at_plan_epsilon.inclusion},
+                   {"chosen_epsilon", q.chosen.epsilon},
+                   {"heldout_tasks", q.heldout_tasks},
+                   {"heldout_solved", q.heldout_solved},
+                   {"heldout_invalid", q.heldout_invalid},
+                   {"aggregation_tasks", q.aggregation_tasks},
+                   {"aggregation_solved", q.aggregation_solved},
+                   {"aggregation_invalid", q.aggregation_invalid},
+                   {"anchors", q.anchors},
+                   {"anchors_failed", q.anchors_failed}});
+    j["aggregation"] = {{"rounds", c.aggregation_rounds},
+                        {"fraction", c.aggregation_fraction},
+                        {"epsilon", c.aggregation_epsilon},
+                        {"per_round", a}};
+  }
+  if (!r.rounds.empty() && !r.rounds.back().sweep.empty()) {
+    const RoundQuality& q = r.rounds.back();
+    nlohmann::ordered_json sweep = nlohmann::ordered_json::array();
+    for (const auto& e : q.sweep)
+      sweep.push_back({{"epsilon", e.epsilon},
+                       {"tasks", e.tasks},
+                       {"solved", e.solved},
+                       {"invalid", e.invalid},
+                       {"worst_invalid_share", e.worst_invalid_share}});
+    j["calibration"] = {{"planner_epsilon", q.calibrated_epsilon},
+                        {"met", q.calibration_met},
+                        {"max_invalid", c.calibration_max_invalid},
+                        {"sweep", sweep}};
+  }
   std::ofstream(dir + "/report.json") << j.dump(2) << '\n';
 
   // ---- markdown
@@ -193,7 +230,12 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
   const auto counts = r.training_data.counts();
   md << "# Learned models report (configuration `" << c.name << "`)\n\n"
      << "Data: " << r.training_data.size() << " simulated samples (" << r.training_data.uniform_count
-     << " uniform, " << r.training_data.adaptive_count << " placed on the boundary by bisection), seed " << c.seed
+     << " uniform, " << r.training_data.adaptive_count - r.training_data.planned_count
+     << " placed on the boundary by bisection"
+     << (r.training_data.planned_count > 0
+             ? ", " + std::to_string(r.training_data.planned_count) + " placed by planner-driven aggregation"
+             : std::string())
+     << "), seed " << c.seed
      << ", data hash `" << r.training_data.hash() << "`. Valid: " << counts[0] << ". Pipeline time "
      << num(r.seconds, 3) << " s.\n\n"
      << "## Return map P (" << to_string(r.return_map.model.activation) << ", " << r.return_map.model.width << "x"
@@ -228,8 +270,42 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
   if (r.has_uniform_only)
     md << " Uniform-only data of the same size: eps = " << num(r.chosen_uniform_only.epsilon) << ", precision "
        << pct(r.chosen_uniform_only.precision) << ", inclusion " << pct(r.chosen_uniform_only.inclusion) << ".";
-  md << "\n\n![margin quality](margin_quality.png)\n\n![margin slice](slice_margin.png)\n\n"
-     << "Headers: `" << r.return_map_header << "`, `" << r.margin_header << "`.\n";
+  md << "\n\n![margin quality](margin_quality.png)\n\n![margin slice](slice_margin.png)\n\n";
+  if (!r.rounds.empty()) {
+    md << "## Planner-driven aggregation\n\n"
+       << c.aggregation_rounds << " rounds at eps " << num(c.aggregation_epsilon)
+       << ": each plans seeded tasks (N = 4) with the models of the round before and adds every planned pair "
+          "and its bisection towards the other class. Each round's models are judged on the fresh uniform "
+          "samples (at the planner's default eps) and on "
+       << r.rounds.front().heldout_tasks
+       << " held-out tasks planned with the planner's defaults (invalid: a planned pair fails in the "
+          "simulator).\n\n"
+       << "| round | samples | planner-driven | precision | inclusion | held-out solved | held-out invalid | "
+          "aggregation plans invalid |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& q : r.rounds) {
+      md << "| " << q.round << " | " << q.samples << " | " << q.planned_samples << " | "
+         << pct(q.at_plan_epsilon.precision) << " | " << pct(q.at_plan_epsilon.inclusion) << " | " << q.heldout_solved
+         << " | " << q.heldout_invalid << " | ";
+      if (q.aggregation_solved > 0) md << q.aggregation_invalid << " of " << q.aggregation_solved;
+      else md << "-";
+      md << " |\n";
+    }
+    md << "\n";
+  }
+  if (!r.rounds.empty() && !r.rounds.back().sweep.empty()) {
+    const RoundQuality& q = r.rounds.back();
+    md << "## The planner's margin threshold, calibrated on held-out plans\n\n"
+       << "The final models plan the " << q.heldout_tasks
+       << " held-out tasks at each candidate eps; the smallest eps whose invalid plans stay within "
+       << pct(c.calibration_max_invalid) << " of each objective's tasks becomes `planner_epsilon`: **"
+       << num(q.calibrated_epsilon) << "**" << (q.calibration_met ? "" : " (no candidate met the target)")
+       << ".\n\n| eps | solved | invalid | worst objective's invalid share |\n|---|---|---|---|\n";
+    for (const auto& e : q.sweep)
+      md << "| " << num(e.epsilon) << " | " << e.solved << " | " << e.invalid << " | " << pct(e.worst_invalid_share)
+         << " |\n";
+    md << "\n";
+  }
+  md << "Headers: `" << r.return_map_header << "`, `" << r.margin_header << "`.\n";
   std::ofstream(dir + "/report.md") << md.str();
 }
 

@@ -171,6 +171,14 @@ class Specific(unittest.TestCase):
         r = run(["--config", "huge"])
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
         self.assertIn("huge", r.stderr)
+        for bad, named in ((["--aggregation-fraction", "1.5"], "--aggregation-fraction"),
+                           (["--boundary-fraction", "-0.1"], "--boundary-fraction"),
+                           (["--boundary-fraction", "0.6", "--aggregation-fraction", "0.5"], "below 1"),
+                           (["--aggregation-epsilon", "2"], "--aggregation-epsilon"),
+                           (["--config", "full", "--aggregation-rounds", "21"], "aggregation-rounds")):
+            r = run(["--config", "default"] + bad if bad[0] != "--config" else bad)
+            self.assertEqual(r.returncode, EXIT_USAGE, (bad, r.stderr))
+            self.assertIn(named, r.stderr)
         r = run(["--config", "tiny", "--out", "/proc/fmp_no_such_dir"])
         self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
         self.assertIn("--out", r.stderr)

@@ -130,8 +130,27 @@ TEST_CASE("Invalid models and options are refused", "[codegen]") {
   opt.input_names = {"only_one"};
   CHECK_THROWS_AS(cg::export_header(m, opt), std::invalid_argument);
   opt.input_names.clear();
+  opt.constants = {{"bad name", 1.0}};
+  CHECK_THROWS_AS(cg::export_header(m, opt), std::invalid_argument);
+  opt.constants = {{"planner_epsilon", std::numeric_limits<double>::quiet_NaN()}};
+  CHECK_THROWS_AS(cg::export_header(m, opt), std::invalid_argument);
+  opt.constants.clear();
   m.weights[0](0, 0) = std::numeric_limits<double>::infinity();
   CHECK_THROWS_AS(cg::export_header(m, opt), std::invalid_argument);
+}
+
+TEST_CASE("Named constants are written as constexpr doubles that round-trip", "[codegen]") {
+  const tr::Model m = tr::make_model(2, 1, 3, 1, fmp::Activation::tanh, 4);
+  cg::ExportOptions opt;
+  opt.struct_name = "WithConstants";
+  opt.constants = {{"planner_epsilon", 0.0125}, {"third", 1.0 / 3.0}};
+  const std::string h = cg::export_header(m, opt);
+  CHECK(h.find("  static constexpr double planner_epsilon = 0.012500000000000001;\n") != std::string::npos);
+  const auto at = h.find("static constexpr double third = ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::strtod(h.c_str() + at + std::strlen("static constexpr double third = "), nullptr) == 1.0 / 3.0);
+  opt.constants.clear();
+  CHECK(cg::export_header(m, opt).find("planner_epsilon") == std::string::npos);
 }
 
 TEST_CASE("write_file writes and leaves identical content alone", "[codegen]") {

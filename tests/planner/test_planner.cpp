@@ -285,7 +285,8 @@ TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved 
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return lo + (hi - lo) * double(state >> 11) / double(1ULL << 53);
   };
-  for (int k = 0; k < 60; ++k) {
+  // About 2 % of random tasks are rescued (docs/design-notes.md), so 200 tasks hold several.
+  for (int k = 0; k < 200; ++k) {
     const Eigen::Vector2d s0(uniform(0.8, 1.2), uniform(-1, 1)), goal(uniform(0.8, 1.2), uniform(-1, 1));
     Plan<double, 4> a, b;
     const Status sa = with->plan(s0, goal, a), sb = without->plan(s0, goal, b);

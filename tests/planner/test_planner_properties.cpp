@@ -194,10 +194,9 @@ TEMPLATE_TEST_CASE("planner properties hold over random and adversarial inputs",
 }
 
 // Float against double on the same in-box tasks, default settings. A task is near-degenerate,
-// and its verdicts may differ, when the double plan is solved with a margin row within 0.01 of
-// epsilon, or the best first action's margin (a dense grid search with the double model) is
-// within 0.01 of the pre-check's threshold; or when either precision stops on a limit rather
-// than a verdict.
+// and its verdicts may differ, when the best first action's margin (a dense grid search with
+// the double model) is within 0.01 of the pre-check's threshold or within 0.001 of epsilon;
+// or when either precision stops on a limit rather than a verdict.
 TEST_CASE("float and double agree on the verdict wherever the task is not near-degenerate", "[planner][property]") {
   using Box = HopperBox<double>;
   auto pd = std::make_unique<FootstepPlanner<double, 3>>();
@@ -227,7 +226,10 @@ TEST_CASE("float and double agree on the verdict wherever the task is not near-d
     const double threshold = sd.epsilon - sd.precheck_slack;
     const bool verdicts = (st_d == Status::solved || st_d == Status::infeasible) &&
                           (st_f == Status::solved || st_f == Status::infeasible);
-    const bool tight = std::abs(best - threshold) < 0.01;
+    // Near-degenerate: the pre-check's verdict hangs on the grid, or the best first action's
+    // margin is itself within 0.001 of eps, so the first step's feasible set is a sliver that
+    // float's rounding of M (about 1e-4) can open or close.
+    const bool tight = std::abs(best - threshold) < 0.01 || std::abs(best - sd.epsilon) < 0.001;
     if (!verdicts || tight) {
       ++degenerate;
       continue;

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "fmp/clock.hpp"
 #include "fmp/linalg/symmetric_eigen.hpp"
@@ -48,12 +49,27 @@ struct HopperBox {
 
 enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
 
+namespace planner_detail {
+// A margin model's calibrated threshold (its header's planner_epsilon), or 0.01 for a model
+// exported without one.
+template <class MModel, class = void>
+struct DefaultEpsilon {
+  static constexpr double value = 0.01;
+};
+template <class MModel>
+struct DefaultEpsilon<MModel, std::void_t<decltype(MModel::planner_epsilon)>> {
+  static constexpr double value = MModel::planner_epsilon;
+};
+}  // namespace planner_detail
+
 template <typename Scalar>
 struct PlannerSettings {
   // Why each default is what it is, with the measurements: docs/design-notes.md, "Planner
   // settings: the measured trade-offs".
   bool margin_constraints = true;
-  Scalar epsilon = Scalar(0.01);  // margin rows M(s_n, a_n) >= epsilon
+  // Margin rows M(s_n, a_n) >= epsilon. The default is the threshold calibrated on held-out
+  // plans when the committed margin model was trained (its header's planner_epsilon).
+  Scalar epsilon = Scalar(planner_detail::DefaultEpsilon<models::FailureMarginModel>::value);
   PlannerObjective objective = PlannerObjective::state;
   SqpSettings<Scalar> sqp = default_sqp();
   // Margin constraints only: when the largest first-step margin of a grid search of the action
@@ -127,7 +143,7 @@ struct FootstepNlp {
   Mlp<S, MModel> M;
   Vec2 s0 = Vec2::Zero(), goal = Vec2::Zero();
   bool margin_on = true;
-  S epsilon = S(0.01);  // PlannerSettings::epsilon's default; setup() sets it
+  S epsilon = S(planner_detail::DefaultEpsilon<MModel>::value);  // setup() sets PlannerSettings::epsilon
   PlannerObjective objective = PlannerObjective::state;
   S hessian_floor = S(1e-3);  // smallest curvature the exact-Hessian model keeps (scaled units)
 

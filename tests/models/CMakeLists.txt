@@ -1,0 +1,1 @@
+fmp_add_test(test_models SOURCES test_aggregation.cpp LIBS fmp::models LABELS models)
