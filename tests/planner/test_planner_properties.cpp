@@ -195,8 +195,9 @@ TEMPLATE_TEST_CASE("planner properties hold over random and adversarial inputs",
 
 // Float against double on the same in-box tasks, default settings. A task is near-degenerate,
 // and its verdicts may differ, when the best first action's margin (a dense grid search with
-// the double model) is within 0.01 of the pre-check's threshold or within 0.001 of epsilon;
-// or when either precision stops on a limit rather than a verdict.
+// the double model) is within 0.01 of the pre-check's threshold or within 0.001 of epsilon,
+// or an infeasible verdict's least-violation point misses epsilon by under 0.001; or when
+// either precision stops on a limit rather than a verdict.
 TEST_CASE("float and double agree on the verdict wherever the task is not near-degenerate", "[planner][property]") {
   using Box = HopperBox<double>;
   auto pd = std::make_unique<FootstepPlanner<double, 3>>();
@@ -229,7 +230,12 @@ TEST_CASE("float and double agree on the verdict wherever the task is not near-d
     // Near-degenerate: the pre-check's verdict hangs on the grid, or the best first action's
     // margin is itself within 0.001 of eps, so the first step's feasible set is a sliver that
     // float's rounding of M (about 1e-4) can open or close.
-    const bool tight = std::abs(best - threshold) < 0.01 || std::abs(best - sd.epsilon) < 0.001;
+    // Or an infeasible verdict whose least-violation point misses the margin rows by under 0.001:
+    // the task is that close to feasible, and the rounding of either precision decides it.
+    const bool near_feasible = (st_d == Status::infeasible && a.min_margin > sd.epsilon - 0.001) ||
+                               (st_f == Status::infeasible && double(b.min_margin) > sd.epsilon - 0.001);
+    const bool tight =
+        std::abs(best - threshold) < 0.01 || std::abs(best - sd.epsilon) < 0.001 || near_feasible;
     if (!verdicts || tight) {
       ++degenerate;
       continue;
