@@ -5,19 +5,44 @@
 //             [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]
 //             [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]
 //             [--junk-protocol-pct P] [--silence STEP:COUNT[,STEP:COUNT...]]
+//             [--node-restart STEP:COUNT[,...] --node-pid-file FILE] [--iface-down STEP:COUNT[,...]]
+//             [--clock-step STEP:MS[,STEP:MS...]]
 //             [--horizon N] [--csv FILE] [--json FILE] [--no-stop] [--verbose]
 // Prints the summary; exit 0 after a completed run (the test scripts judge the numbers), 2 on a
 // bus error or when a lockstep node stopped acknowledging the bus clock, 64 on a usage error.
 // See host_tools/hil/plant.hpp for the clocks and definitions.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/args.hpp"
 #include "cli/tool.hpp"
 #include "hil/plant.hpp"
 
 namespace {
+// "STEP:VALUE,STEP:VALUE,...": STEP >= 0; VALUE >= 1 for windows (a count), nonzero for steps.
+std::vector<std::pair<long, long>> parse_pairs(const fmp::host::Args& args, const char* flag, bool signed_value) {
+  std::vector<std::pair<long, long>> out;
+  std::stringstream ss(args.str(flag));
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    long step = -1, value = 0;
+    char tail = 0;
+    const bool ok = std::sscanf(item.c_str(), "%ld:%ld%c", &step, &value, &tail) == 2 && step >= 0 &&
+                    (signed_value ? value != 0 : value >= 1);
+    if (!ok)
+      throw fmp::host::UsageError(std::string("--") + flag + (signed_value ? " needs STEP:MS with STEP >= 0 and MS != 0"
+                                                                           : " needs STEP:COUNT with STEP >= 0 and COUNT >= 1") +
+                                  ", got '" + item + "'");
+    out.emplace_back(step, value);
+  }
+  return out;
+}
+
 const char* kUsage =
     "usage: hil_plant [--iface vcan0] [--steps N] [--clock lockstep|realtime] [--timeout-ms T]\n"
     "                 [--leg-length-m L] [--seed S] [--goal-every K] [--goal-box ymin,ymax,xdmin,xdmax]\n"
@@ -26,6 +51,8 @@ const char* kUsage =
     "                 [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]\n"
     "                 [--junk-protocol-pct P] [--horizon N] [--track-last K] [--csv FILE] [--json FILE]\n"
     "                 [--silence STEP:COUNT[,STEP:COUNT...]] [--no-stop] [--verbose]\n"
+    "                 [--node-restart STEP:COUNT[,...] --node-pid-file FILE] [--iface-down STEP:COUNT[,...]]\n"
+    "                 [--clock-step STEP:MS[,STEP:MS...]]\n"
     "The aSLIP plant on a CAN bus against planner_node; host_tools/hil/plant.hpp defines the options.\n";
 }
 
@@ -35,7 +62,8 @@ int main(int argc, char** argv) {
                          {"iface", "steps", "clock", "timeout-ms", "leg-length-m", "seed", "goal-every", "goal-box",
                           "noise-y", "noise-xd", "push", "drop-pct", "corrupt-pct", "duplicate-pct", "delay-pct",
                           "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last", "delay-frames", "period-ms",
-                          "deadline-ms", "junk-per-step", "junk-protocol-pct", "silence"},
+                          "deadline-ms", "junk-per-step", "junk-protocol-pct", "silence", "node-restart",
+                          "node-pid-file", "iface-down", "clock-step"},
                          {"no-stop", "verbose"});
     fmp::hil::PlantConfig c;
     c.iface = args.str("iface", c.iface);
@@ -68,16 +96,21 @@ int main(int argc, char** argv) {
         c.pushes.emplace_back(step, dxd);
       }
     }
-    if (args.has("silence")) {
-      std::stringstream ss(args.str("silence"));
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        long step = -1, count = 0;
-        char tail = 0;
-        if (std::sscanf(item.c_str(), "%ld:%ld%c", &step, &count, &tail) != 2 || step < 0 || count < 1)
-          throw fmp::host::UsageError("--silence needs STEP:COUNT with STEP >= 0 and COUNT >= 1, got '" + item + "'");
-        c.faults.silences.emplace_back(step, count);
-      }
+    if (args.has("silence")) c.faults.silences = parse_pairs(args, "silence", false);
+    if (args.has("node-restart")) c.faults.node_restarts = parse_pairs(args, "node-restart", false);
+    if (args.has("iface-down")) c.faults.iface_downs = parse_pairs(args, "iface-down", false);
+    if (args.has("clock-step")) c.faults.clock_steps = parse_pairs(args, "clock-step", true);
+    c.faults.node_pid_file = args.str("node-pid-file");
+    if (c.faults.node_restarts.empty() != c.faults.node_pid_file.empty())
+      throw fmp::host::UsageError("--node-restart and --node-pid-file go together");
+    {
+      // Outage windows may not overlap or touch: each ends with a handshake before the next.
+      std::vector<std::pair<long, long>> all = c.faults.node_restarts;
+      all.insert(all.end(), c.faults.iface_downs.begin(), c.faults.iface_downs.end());
+      std::sort(all.begin(), all.end());
+      for (std::size_t i = 1; i < all.size(); ++i)
+        if (all[i].first <= all[i - 1].first + all[i - 1].second)
+          throw fmp::host::UsageError("--node-restart and --iface-down windows must not overlap or touch");
     }
     c.faults.drop_pct = args.number("drop-pct", 0);
     c.faults.corrupt_pct = args.number("corrupt-pct", 0);
@@ -92,8 +125,10 @@ int main(int argc, char** argv) {
     c.junk_per_step = args.integer("junk-per-step", 0, 0, 100000);
     c.junk_protocol_pct = args.number("junk-protocol-pct", 0);
     if (!c.lockstep && (args.has("junk-per-step") || args.has("period-ms") || args.has("deadline-ms") ||
-                        args.has("delay-frames")))
-      throw fmp::host::UsageError("--junk-per-step, --period-ms, --deadline-ms and --delay-frames are lockstep options");
+                        args.has("delay-frames") || args.has("node-restart") || args.has("iface-down") ||
+                        args.has("clock-step")))
+      throw fmp::host::UsageError("--junk-per-step, --period-ms, --deadline-ms, --delay-frames, --node-restart, "
+                                  "--iface-down and --clock-step are lockstep options");
     for (double pct : {c.faults.drop_pct, c.faults.corrupt_pct, c.faults.duplicate_pct, c.faults.delay_pct, c.junk_protocol_pct})
       if (!(pct >= 0 && pct <= 100)) throw fmp::host::UsageError("fault and junk percentages must be within [0, 100]");
     if (c.faults.drop_pct + c.faults.corrupt_pct + c.faults.duplicate_pct + c.faults.delay_pct > 100)

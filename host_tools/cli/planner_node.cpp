@@ -11,7 +11,12 @@
 // depends on how fast this machine runs (a solve takes no bus time: only --max-iter bounds
 // it). The heartbeat period is then 1 us of bus time: the node sends a PlannerHeartbeat
 // whenever the plant advances the clock, after any answer due by then, and the plant takes
-// it as the acknowledgement that every frame before that clock frame has been handled. Stops on SIGTERM/SIGINT,
+// it as the acknowledgement that every frame before that clock frame has been handled. The
+// node's time starts at bus time 0 (so its heartbeat Uptime is the bus time, also after a
+// restart mid-run) and follows the plant's clock backward too: a step back, like one forward
+// by more than a second, is a clock step the node re-bases its timers on (fmp/node.hpp).
+// An interface that goes down (ENETDOWN) is waited out, counted, not an error: the socket
+// stays bound and works again once it is up. Stops on SIGTERM/SIGINT,
 // after --duration-s (0: no limit), or when the plant sends ApexState Mode = stopped; prints
 // the node's counters. Exit 0 on a clean stop, 2 on bus errors, send failures or an unwritable
 // --summary, 64 on usage errors.
@@ -42,12 +47,12 @@ struct NodeClock {
   bool plant = false;
   std::uint64_t plant_us = 0;
   std::uint64_t now_us() const noexcept { return plant ? plant_us : SocketCan::monotonic_us(); }
-  // A PlantHeartbeat that decodes moves the bus time forward (never back).
+  // A PlantHeartbeat that decodes sets the bus time. The plant's clock frames are outside its
+  // fault model, so one that goes back is the plant's clock stepping, not a reordered frame.
   void observe(const can::Frame& f) noexcept {
     can::PlantHeartbeat hb{};
     if (!plant || f.id != can::PlantHeartbeat::kId || can::decode(f, hb) != can::DecodeStatus::ok) return;
-    const std::uint64_t t = static_cast<std::uint64_t>(hb.uptime_ms) * 1000u;
-    if (t > plant_us) plant_us = t;
+    plant_us = static_cast<std::uint64_t>(hb.uptime_ms) * 1000u;
   }
 };
 
@@ -121,15 +126,21 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   NodeClock clock;
   clock.plant = o.plant_clock;
   const std::uint64_t t0 = SocketCan::monotonic_us();
-  std::uint64_t sends = 0, send_fail = 0, bus_errors = 0;
+  std::uint64_t sends = 0, send_fail = 0, send_iface_down = 0, bus_errors = 0, iface_down = 0;
   auto drain = [&] {
     can::Frame out;
     while (node.outbox().pop(out)) {
       ++sends;
-      if (bus.send(out, 5) != CanIoStatus::ok) ++send_fail;
+      const CanIoStatus ss = bus.send(out, 5);
+      if (ss == CanIoStatus::interface_down) ++send_iface_down;
+      else if (ss != CanIoStatus::ok) ++send_fail;
     }
   };
   int rc = host::kExitOk;
+  if (o.plant_clock) {  // bus time 0: the node's time base is the bus clock's
+    node.tick(clock);
+    drain();
+  }
   while (!g_stop) {
     if (o.duration_s > 0 && static_cast<double>(SocketCan::monotonic_us() - t0) > o.duration_s * 1e6) break;
     if (o.exit_on_stop && node.counters().stopped > 0) break;
@@ -142,6 +153,8 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
       drain();
     } else if (st == CanIoStatus::bus_error) {
       ++bus_errors;
+    } else if (st == CanIoStatus::interface_down) {
+      ++iface_down;
     } else if (st != CanIoStatus::timeout && st != CanIoStatus::unsupported_frame) {
       std::fprintf(stderr, "planner_node: receive: %s (%s)\n", fmp::platform::to_string(st),
                    std::strerror(bus.last_errno()));
@@ -153,6 +166,8 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
   }
   const double secs = static_cast<double>(SocketCan::monotonic_us() - t0) * 1e-6;
   print_counters(node.counters(), stdout, sends, send_fail, bus_errors, bus.rx_dropped(), secs);
+  std::printf("node: interface down %llu times (sends refused while down %llu); clock steps %u\n",
+              (unsigned long long)iface_down, (unsigned long long)send_iface_down, node.counters().clock_steps);
   if (!o.summary.empty()) {
     std::FILE* f = std::fopen(o.summary.c_str(), "w");
     if (f == nullptr) {
@@ -178,13 +193,15 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
                       "\"fallbacks\": %u, \"previous_plan\": %u, \"max_margin\": %u, \"hold\": %u, \"rx_errors\": %u, "
                       "\"foreign\": %u, \"unexpected\": %u, \"stopped\": %u, \"goal_horizon_refused\": %u, \"heartbeats\": %u, "
                       "\"outbox_overflow\": %u, \"sent\": %llu, \"send_failures\": %llu, \"bus_errors\": %llu, "
-                      "\"kernel_drops\": %u, \"clock\": \"%s\", \"max_solve_us\": %llu}\n",
+                      "\"kernel_drops\": %u, \"clock\": \"%s\", \"max_solve_us\": %llu, \"interface_down\": %llu, "
+                      "\"sends_while_down\": %llu, \"clock_steps\": %u}\n",
                    c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
                    c.fallback_source[2], c.fallback_source[3], c.rx_errors(), c.foreign, c.unexpected, c.stopped,
                    c.goal_horizon_refused,
                    c.heartbeats, c.outbox_overflow, (unsigned long long)sends, (unsigned long long)send_fail,
                    (unsigned long long)bus_errors, bus.rx_dropped(), o.plant_clock ? "plant" : "wall",
-                   (unsigned long long)c.solve_us_max);
+                   (unsigned long long)c.solve_us_max, (unsigned long long)iface_down,
+                   (unsigned long long)send_iface_down, c.clock_steps);
       std::fclose(f);
     }
   }

@@ -1,6 +1,12 @@
 #include "hil/plant.hpp"
 
+#include <net/if.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <time.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -114,8 +120,13 @@ class FaultyBus {
     }
   }
   void put(const Frame& f) {
+    const CanIoStatus st = bus_.send(f, 20);
+    if (st == CanIoStatus::interface_down) {  // an outage the scenario made: never on the bus
+      ++s_.sends_while_down;
+      return;
+    }
     ++s_.frames_sent;
-    if (bus_.send(f, 20) != CanIoStatus::ok) ++s_.send_failures;
+    if (st != CanIoStatus::ok) ++s_.send_failures;
   }
   SocketCan& bus_;
   FaultConfig fc_;
@@ -151,6 +162,39 @@ Frame make_junk(std::mt19937& rng, double protocol_pct, PlantSummary& S) {
   for (int i = f.dlc; i < 8; ++i) f.data[i] = 0;
   ++S.junk_foreign;
   return f;
+}
+
+void sleep_ms(long ms) {
+  timespec ts{ms / 1000, (ms % 1000) * 1000000L};
+  ::nanosleep(&ts, nullptr);
+}
+
+// Sets an interface administratively up or down (as `ip link set IF up|down`), through any
+// socket: the request goes to the device, not to the socket's protocol.
+bool set_interface_up(int fd, const std::string& name, bool up) {
+  ifreq ifr{};
+  std::snprintf(ifr.ifr_name, IFNAMSIZ, "%s", name.c_str());
+  if (::ioctl(fd, SIOCGIFFLAGS, &ifr) < 0) return false;
+  ifr.ifr_flags = static_cast<short>(up ? (ifr.ifr_flags | IFF_UP) : (ifr.ifr_flags & ~IFF_UP));
+  return ::ioctl(fd, SIOCSIFFLAGS, &ifr) == 0;
+}
+
+// SIGKILLs the process whose pid is in `pid_file` and waits, at most guard_us, until it is gone
+// (its parent, the harness, reaps it). Returns an empty string on success, else why not.
+std::string kill_node(const std::string& pid_file, std::uint64_t guard_us) {
+  std::FILE* f = std::fopen(pid_file.c_str(), "r");
+  if (f == nullptr) return "cannot read the node's pid file " + pid_file + ": " + std::strerror(errno);
+  long pid = 0;
+  const int n = std::fscanf(f, "%ld", &pid);
+  std::fclose(f);
+  if (n != 1 || pid <= 1) return pid_file + ": no process id in it";
+  if (::kill(static_cast<pid_t>(pid), SIGKILL) != 0) return "kill " + std::to_string(pid) + ": " + std::strerror(errno);
+  const std::uint64_t give_up = SocketCan::monotonic_us() + guard_us;
+  while (::kill(static_cast<pid_t>(pid), 0) == 0) {
+    if (SocketCan::monotonic_us() > give_up) return "the node (pid " + std::to_string(pid) + ") did not go away";
+    sleep_ms(5);
+  }
+  return {};
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -216,7 +260,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
   Row row;                 // the step being run
   Row* pending = nullptr;  // &row while its answer may arrive
   long long ack_ms = -1;
-  bool acked = false, got_want = false;
+  bool acked = false, got_want = false, node_booting = false;
   auto pump = [&](std::uint64_t until_us, long want, PlannedAction* got) -> bool {
     got_want = false;
     acked = false;
@@ -279,11 +323,20 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
           }
         }
       } else if (f.id == PlannerHeartbeat::kId) {
+        PlannerHeartbeat hb;
+        // A node that reports booting has (re)started: its counters start afresh.
+        const bool booting = decode(f, hb) == DecodeStatus::ok && hb.state == NodeState::booting;
+        if (booting && !node_booting) {
+          ++S.node_reboots_seen;
+          rx_action.restart_sequence();
+          rx_status.restart_sequence();
+          rx_hb.restart_sequence();
+        }
+        if (decode(f, hb) == DecodeStatus::ok) node_booting = booting;
         const RxResult r = rx_hb.on_frame(f, rx, rx);
         if (r.usable()) S.planner_rx_errors = rx_hb.latest().rx_errors;
         else if (r.decode != DecodeStatus::wrong_id) ++S.rx_rejected;
         // Lockstep acknowledgement: the node has handled everything sent before bus time ack_ms.
-        PlannerHeartbeat hb;
         if (ack_ms >= 0 && decode(f, hb) == DecodeStatus::ok && static_cast<long long>(hb.uptime_ms) >= ack_ms) {
           acked = true;
           if (want < 0 || got_want) return got_want;
@@ -305,9 +358,9 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
   };
   const std::uint64_t guard_us = static_cast<std::uint64_t>(cfg.lockstep_timeout_ms * 1000.0);
   int rc = 0;
-  if (cfg.lockstep) {
-    // Handshake: advance the bus clock by 1 ms until the node acknowledges it (it may still be
-    // opening its socket).
+  // Handshake: advance the bus clock by 1 ms until the node acknowledges it (it may still be
+  // opening its socket).
+  auto handshake = [&]() -> bool {
     const std::uint64_t give_up = SocketCan::monotonic_us() + guard_us;
     bool up = false;
     while (!up && !g_stop && SocketCan::monotonic_us() < give_up) {
@@ -317,15 +370,81 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
       up = acked;
     }
     ack_ms = -1;
-    if (!up) {
-      std::fprintf(stderr, "hil_plant: the node never acknowledged the bus clock (planner_node --clock plant?)\n");
-      ++S.ack_timeouts;
-      rc = 3;
-    }
+    return up;
+  };
+  if (cfg.lockstep && !handshake()) {
+    std::fprintf(stderr, "hil_plant: the node never acknowledged the bus clock (planner_node --clock plant?)\n");
+    ++S.ack_timeouts;
+    rc = 3;
   }
+  auto in_window = [](const std::vector<std::pair<long, long>>& ws, long k) {
+    for (const auto& w : ws)
+      if (k >= w.first && k < w.first + w.second) return true;
+    return false;
+  };
+  auto starts_at = [](const std::vector<std::pair<long, long>>& ws, long k) {
+    for (const auto& w : ws)
+      if (w.first == k) return true;
+    return false;
+  };
+  auto ends_at = [](const std::vector<std::pair<long, long>>& ws, long k) {
+    for (const auto& w : ws)
+      if (w.first + w.second == k) return true;
+    return false;
+  };
+  // Begins and ends the outages at the start of step k (lockstep). Returns 0, or the run's rc.
+  auto outages_at = [&](long k) -> int {
+    const bool node_back = ends_at(cfg.faults.node_restarts, k), iface_back = ends_at(cfg.faults.iface_downs, k);
+    if (node_back) {
+      const std::string flag = cfg.faults.node_pid_file + ".restart";
+      std::FILE* f = std::fopen(flag.c_str(), "w");
+      if (f == nullptr) {
+        std::fprintf(stderr, "hil_plant: step %ld: cannot create %s: %s\n", k, flag.c_str(), std::strerror(errno));
+        return 2;
+      }
+      std::fclose(f);
+    }
+    if (iface_back && !set_interface_up(bus.fd(), cfg.iface, true)) {
+      std::fprintf(stderr, "hil_plant: step %ld: cannot set %s up: %s\n", k, cfg.iface.c_str(), std::strerror(errno));
+      return 2;
+    }
+    if ((node_back || iface_back) && !handshake()) {
+      std::fprintf(stderr, "hil_plant: step %ld: the node did not acknowledge the bus clock after the outage\n", k);
+      ++S.ack_timeouts;
+      return 3;
+    }
+    if (starts_at(cfg.faults.node_restarts, k)) {
+      const std::string why = kill_node(cfg.faults.node_pid_file, guard_us);
+      if (!why.empty()) {
+        std::fprintf(stderr, "hil_plant: step %ld: %s\n", k, why.c_str());
+        return 2;
+      }
+      ++S.node_restarts;
+    }
+    if (starts_at(cfg.faults.iface_downs, k)) {
+      if (!set_interface_up(bus.fd(), cfg.iface, false)) {
+        std::fprintf(stderr, "hil_plant: step %ld: cannot set %s down: %s\n", k, cfg.iface.c_str(), std::strerror(errno));
+        return 2;
+      }
+      ++S.iface_downs;
+    }
+    for (const auto& c : cfg.faults.clock_steps) {
+      if (c.first != k) continue;
+      if (bus_ms + c.second < 1) {
+        std::fprintf(stderr, "hil_plant: step %ld: a clock step of %ld ms would take the bus clock (%lld ms) below 1 ms\n",
+                     k, c.second, bus_ms);
+        return 2;
+      }
+      bus_ms += c.second;
+      ++S.clock_steps_applied;
+    }
+    return 0;
+  };
 
   std::uint64_t apex_wall = SocketCan::monotonic_us();
   for (long k = 0; k < cfg.steps && !g_stop && rc == 0; ++k) {
+    if (cfg.lockstep && (rc = outages_at(k)) != 0) break;
+    const bool outage = in_window(cfg.faults.node_restarts, k) || in_window(cfg.faults.iface_downs, k);
     if (cfg.lockstep) {
       bus_ms += cfg.lockstep_period_ms;
       send_clock(bus_ms);
@@ -381,7 +500,8 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
       due = apex_wall + static_cast<std::uint64_t>(t_td * time_unit_s * 1e6);
     }
     PlannedAction a;
-    const bool got = pump(due, k, &a);
+    // In an outage nothing can answer or acknowledge: the step is a miss.
+    const bool got = outage ? (acked = true, false) : pump(due, k, &a);
     if (cfg.lockstep) {
       ack_ms = -1;
       if (!acked) {
@@ -451,6 +571,23 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
     long k = end;
     while (k < S.steps && !(rows[k].answered && !rows[k].fallback)) ++k;
     S.handback_max_steps = std::max(S.handback_max_steps, k - end);
+  }
+  for (const auto* ws : {&cfg.faults.node_restarts, &cfg.faults.iface_downs}) {
+    for (const auto& w : *ws) {
+      const long end = w.first + w.second;
+      ++S.outage_windows;
+      for (long k = w.first; k < end && k < S.steps; ++k) {
+        ++S.outage_steps;
+        S.outage_misses += rows[k].deadline_miss;
+        S.outage_falls += rows[k].fall;
+      }
+      long k = end;
+      while (k < S.steps && !rows[k].answered) ++k;
+      S.outage_answer_max_steps = std::max(S.outage_answer_max_steps, k - end);
+      k = end;
+      while (k < S.steps && !(rows[k].answered && !rows[k].fallback)) ++k;
+      S.outage_plan_max_steps = std::max(S.outage_plan_max_steps, k - end);
+    }
   }
   if (cfg.stop_node) {
     ApexState stop;
@@ -577,11 +714,16 @@ std::string summary_json(const PlantConfig& cfg, const PlantSummary& s) {
                 "\"GoalCommand\": %ld, \"PlantHeartbeat\": %ld}, \"lockstep\": {\"period_ms\": %ld, "
                 "\"deadline_ms\": %ld, \"delay_frames\": %d, \"clock_frames\": %ld, \"ack_timeouts\": %ld}, "
                 "\"silence\": {\"windows\": %zu, \"steps\": %ld, \"frames\": %ld, \"fallback_answers\": %ld, "
-                "\"handback_max_steps\": %ld}}",
+                "\"handback_max_steps\": %ld}, \"outage\": {\"windows\": %ld, \"node_restarts\": %ld, "
+                "\"iface_downs\": %ld, \"steps\": %ld, \"misses\": %ld, \"falls\": %ld, \"answer_after_max_steps\": %ld, "
+                "\"plan_after_max_steps\": %ld, \"node_reboots_seen\": %ld, \"sends_while_down\": %ld}, "
+                "\"clock_steps\": %ld}",
                 cfg.junk_per_step, cfg.junk_protocol_pct, s.junk_foreign, s.junk_apex, s.junk_goal, s.junk_heartbeat,
                 cfg.lockstep_period_ms, cfg.lockstep_deadline_ms, cfg.faults.delay_frames, s.clock_frames,
                 s.ack_timeouts, cfg.faults.silences.size(), s.silenced_steps, s.silenced_frames, s.silenced_fallbacks,
-                s.handback_max_steps);
+                s.handback_max_steps, s.outage_windows, s.node_restarts, s.iface_downs, s.outage_steps,
+                s.outage_misses, s.outage_falls, s.outage_answer_max_steps, s.outage_plan_max_steps,
+                s.node_reboots_seen, s.sends_while_down, s.clock_steps_applied);
   out += b;
   return out;
 }
@@ -608,6 +750,13 @@ void print_summary(const PlantSummary& s, std::FILE* out) {
     std::fprintf(out, "plant: lockstep: %ld clock frames, %ld acknowledgement timeouts; junk sent: %ld foreign, "
                       "%ld ApexState, %ld GoalCommand, %ld PlantHeartbeat (bad CRC)\n",
                  s.clock_frames, s.ack_timeouts, s.junk_foreign, s.junk_apex, s.junk_goal, s.junk_heartbeat);
+  if (s.outage_windows > 0)
+    std::fprintf(out, "plant: outages: %ld node restarts, %ld interface downs, %ld steps without a node (%ld misses, "
+                      "%ld falls); answered again at most %ld and planned again at most %ld steps after; %ld sends "
+                      "refused while down; node (re)boots seen %ld\n",
+                 s.node_restarts, s.iface_downs, s.outage_steps, s.outage_misses, s.outage_falls,
+                 s.outage_answer_max_steps, s.outage_plan_max_steps, s.sends_while_down, s.node_reboots_seen);
+  if (s.clock_steps_applied > 0) std::fprintf(out, "plant: bus clock steps applied: %ld\n", s.clock_steps_applied);
   if (s.silenced_steps > 0)
     std::fprintf(out, "plant: silences: %ld steps, %ld frames lost; %ld of those steps answered with a fallback; "
                       "a fresh plan at most %ld steps after a silence ended\n",

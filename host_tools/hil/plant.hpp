@@ -33,6 +33,21 @@
 // the plant applies the previous action again (held) and counts it. Answers arriving later are
 // counted as late and not used.
 //
+// Outages beyond the bus (lockstep only; each a window of steps [first, first + count)):
+//  - node restart: at the window's start the plant SIGKILLs the node whose pid the harness
+//    wrote to `node_pid_file` and waits until it is gone; at its end it creates
+//    `node_pid_file`.restart, on which the harness starts a new node (tests/hil);
+//  - interface down: at the window's start the plant sets its interface down (SIOCSIFFLAGS),
+//    at its end up again; the sends in between are refused (counted, not failures).
+//  During a window nothing can answer: its steps are misses (the plant holds its action), and
+//  none waits for an acknowledgement. At its end the plant repeats the start-up handshake
+//  (advance the bus clock 1 ms at a time until the node acknowledges), then goes on. A
+//  PlannerHeartbeat in state `booting` tells the plant the node restarted: it restarts E2E
+//  sequence tracking of the node's messages, whose counters start afresh.
+// Clock steps (lockstep): before a given step the bus clock jumps by a signed number of ms
+// (the plant's schedule moves with it); the node follows the bus clock (planner_node --clock
+// plant), so this is a step of the node's clock.
+//
 // Junk (lockstep): standard frames of random identifier, length and payload off the
 // protocol's identifiers, and a share `junk_protocol_pct` on the identifiers the node reads
 // (ApexState, GoalCommand, PlantHeartbeat) with a payload whose CRC is made wrong, so the node
@@ -52,6 +67,10 @@ struct FaultConfig {
   // Bus-off-like silences: in steps [first, first + count) every frame the plant sends under
   // the fault model (ApexState, GoalCommand) is lost; counted as dropped, and as silenced.
   std::vector<std::pair<long, long>> silences;
+  std::vector<std::pair<long, long>> node_restarts;  // (first step, steps without a node)
+  std::vector<std::pair<long, long>> iface_downs;    // (first step, steps with the interface down)
+  std::string node_pid_file;                         // for node restarts (see the header)
+  std::vector<std::pair<long, long>> clock_steps;    // (step, bus clock jump in ms, signed)
 };
 
 // Faults injected, per message the plant sends (index: kFaultApex, kFaultGoal, kFaultHeartbeat).
@@ -104,6 +123,13 @@ struct PlantSummary {
   // After each silence, the steps from its end to the first answer from a fresh plan; the
   // largest over the silences (-1: no silence; the steps left when no plan came).
   long handback_max_steps = -1;
+  long outage_windows = 0, outage_steps = 0, outage_misses = 0, outage_falls = 0;
+  long node_restarts = 0, iface_downs = 0, node_reboots_seen = 0;
+  long sends_while_down = 0;              // sends refused with the interface down (not failures)
+  // After each outage, the steps from its end to the first answered apex and to the first
+  // fresh plan; the largest over the outages (-1: none; the steps left when none came).
+  long outage_answer_max_steps = -1, outage_plan_max_steps = -1;
+  long clock_steps_applied = 0;
   long clock_frames = 0;                  // lockstep: PlantHeartbeats carrying bus time
   long ack_timeouts = 0;                  // lockstep: the node did not acknowledge in time
   long send_failures = 0;

@@ -241,6 +241,17 @@ class Specific(unittest.TestCase):
         self.assertEqual(r.returncode, EXIT_FAILED, r.stderr + r.stdout)
         r = run(["--period-ms", "5", "--deadline-ms", "5"])
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        # Outages and clock steps: each malformed or inconsistent request named.
+        for args, word in ((["--node-restart", "10:2"], "--node-pid-file"),
+                           (["--node-pid-file", "p"], "--node-pid-file"),
+                           (["--clock-step", "10:0"], "--clock-step"),
+                           (["--iface-down", "10:0"], "--iface-down"),
+                           (["--iface-down", "10:3,12:1"], "overlap"),
+                           (["--iface-down", "10:2", "--node-restart", "12:1", "--node-pid-file", "p"], "overlap"),
+                           (["--clock", "realtime", "--clock-step", "10:5"], "lockstep")):
+            r = run(args)
+            self.assertEqual(r.returncode, EXIT_USAGE, args)
+            self.assertIn(word, r.stderr, args)
 
 
 if __name__ == "__main__":

@@ -66,6 +66,7 @@ NodeConfig<Scalar> read_config(fmp::fuzz::ByteCursor& in) {
   c.planner.restart_max_iter = 1 + ((f >> 6) & 3);
   c.planner.replan_max_iter = 1 + (g & 3);
   c.planner.precheck_slack = (g & 4u) ? Scalar(-1) : Scalar(0.02);
+  c.clock_step_us = (g & 8u) ? 0u : 1000000u;
   return c;
 }
 
@@ -81,6 +82,18 @@ struct World {
   std::uint64_t goal_rx_us = 0;
   // Transmit counters expected on each stream the node sends.
   std::uint8_t next_counter_action = 0, next_counter_status = 0, next_counter_hb = 0;
+
+  // The node's clock-step rule (fmp/node.hpp): a forward jump of more than clock_step_us
+  // between two calls is not elapsed time, so the goal's age does not grow by it. (The
+  // harness's clock never runs backwards.) Call before every call into the node.
+  bool clock_started = false;
+  std::uint64_t last_now_us = 0;
+  void observe_clock(std::uint64_t now) {
+    if (clock_started && cfg.clock_step_us > 0 && now - last_now_us > cfg.clock_step_us)
+      goal_rx_us += now - last_now_us;
+    clock_started = true;
+    last_now_us = now;
+  }
 
   bool goal_fresh(std::uint64_t now) const {
     if (!goal_known) return false;
@@ -259,6 +272,7 @@ void feed(Node& node, World& w, const Frame& f, std::uint8_t age_b) {
     call.apex_decoded = true;
     call.apex_stale_by_age = w.cfg.state_max_age_us > 0 && now > rx && now - rx > w.cfg.state_max_age_us;
   }
+  w.observe_clock(now);
   node.on_frame(f, rx, w.clock);
   const NodeCounters& after = node.counters();
   call.apex_usable = after.apex.accepted > before.apex.accepted;
@@ -284,6 +298,7 @@ void tick(Node& node, World& w) {
   CallContext call;
   call.is_tick = true;
   const std::uint32_t predicted_before = node.counters().fallback_reason[static_cast<unsigned>(FallbackReason::missing_state)];
+  w.observe_clock(w.clock.t);
   node.tick(w.clock);
   const Answers ans = drain_and_check(node, w, call);
   // A tick answers only a missing apex, with a fallback, and only when configured to.

@@ -78,7 +78,32 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
             "--all-answered --max-misses 0 --exact-faults --exact-log --max-falls 0 --max-handback 1 --models ${hil_models}"
             --node "${node_lockstep} --margin on --missing-timeout-ms 25"
             -- --steps 1000 --seed 3 --goal-every 20 --silence 100:3,400:3,700:3)
-  set_tests_properties(hil_closed_loop_nomargin hil_faults hil_silence PROPERTIES
+  # Faults beyond the bus. A node restart: the plant SIGKILLs the node at steps 150 and 400;
+  # for 3 and 1 steps nothing answers (misses: the plant holds its action); then the harness
+  # starts a new node, which must answer the first apex after the outage.
+  add_test(NAME hil_node_restart
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} restart_600
+            "--max-misses 4 --max-outage-answer 0 --max-falls 0 --models ${hil_models}"
+            --node "${node_lockstep} --margin on --missing-timeout-ms 25" --restartable
+            -- --steps 600 --seed 4 --goal-every 20 --node-restart 150:3,400:1)
+  # The interface goes down (SIOCSIFFLAGS, as `ip link set vcan0 down`) for 3 and 2 steps; both
+  # processes keep their sockets and go on once it is up. The node answers the apexes it missed
+  # from predictions when the bus is back (late: the plant ignores them).
+  add_test(NAME hil_iface_down_up
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} ifdown_600
+            "--max-misses 5 --max-outage-answer 0 --max-late 6 --exact-log --max-falls 0 --models ${hil_models}"
+            --node "${node_lockstep} --margin on --missing-timeout-ms 25"
+            -- --steps 600 --seed 5 --goal-every 20 --iface-down 200:3,450:2)
+  # Clock steps: the bus clock, which is the node's, jumps 10 s forward before step 150 and
+  # 20 s back before step 350. No timer may fire because of a jump: every apex answered,
+  # no fall, no spurious prediction (it would be a late answer).
+  add_test(NAME hil_clock_step
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} clockstep_600
+            "--all-answered --max-misses 0 --exact-log --max-falls 0 --clock-steps 2 --models ${hil_models}"
+            --node "${node_lockstep} --margin on --missing-timeout-ms 25"
+            -- --steps 600 --seed 6 --goal-every 20 --clock-step 150:10000,350:-20000)
+  set_tests_properties(hil_closed_loop_nomargin hil_faults hil_silence hil_node_restart hil_iface_down_up
+                       hil_clock_step PROPERTIES
     LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   set_tests_properties(hil_closed_loop_margin PROPERTIES
     LABELS hil TIMEOUT 960 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -4,7 +4,7 @@ candump decode (NAME.decode.json).
   hil_check.py NAME OUT_DIR [--all-answered] [--max-misses N] [--max-miss-pct P]
                [--max-falls N] [--max-fall-pct P] [--exact-faults] [--exact-log]
                [--min-junk-fps F] [--min-rejected N] [--min-logged-share S] [--models DIR]
-               [--max-handback N]
+               [--max-handback N] [--max-outage-answer N] [--max-late N] [--clock-steps K]
 
 Lockstep runs (the plant owns the bus clock) are judged on what the run controls, exactly:
   --exact-faults  every fault the plant injected is seen by the node as that fault: corrupted
@@ -16,6 +16,11 @@ Lockstep runs (the plant owns the bus clock) are judged on what the run controls
                   every message's count matches what was sent.
   --max-handback  the run has silences (hil_plant --silence): every silenced step was answered
                   with a fallback, and after each silence a fresh plan came within N steps.
+  --max-outage-answer  the run has outages (hil_plant --node-restart / --iface-down): every
+                  step of one is a miss, and after each the node answered again within N steps.
+  --max-late      answers that came after their step (after an outage the node answers the
+                  apexes it missed from predictions, late): at most N (default 0).
+  --clock-steps   the plant stepped the bus clock K times and the node counted K clock steps.
 Wall-clock figures (latency, junk rate) are printed, and asserted only by the real-time
 options (--min-junk-fps, --min-logged-share), which no default test uses.
 Falls: --max-fall-pct / --max-falls are asserted only when the learned models are trained
@@ -36,6 +41,9 @@ ap.add_argument("--min-rejected", type=int, default=None)
 ap.add_argument("--models", default=None)
 ap.add_argument("--min-logged-share", type=float, default=None)
 ap.add_argument("--max-handback", type=int, default=None)
+ap.add_argument("--max-outage-answer", type=int, default=None)
+ap.add_argument("--max-late", type=int, default=0)
+ap.add_argument("--clock-steps", type=int, default=None)
 a = ap.parse_args()
 p = os.path.join(a.out, a.name)
 fails = []
@@ -79,8 +87,12 @@ if n["outbox_overflow"]: fails.append(f"node outbox overflowed {n['outbox_overfl
 lock = s["clock"] == "lockstep"
 if lock:
     expect("acknowledgement timeouts", s["lockstep"]["ack_timeouts"], 0)
-    expect("PlannerStatus frames", s["status_frames"], s["answered"])
-    expect("late + early answers", s["late_answers"] + s["early_answers"], 0)
+    expect("PlannerStatus frames", s["status_frames"], s["answered"] + s["late_answers"] + s["early_answers"])
+    expect("early answers", s["early_answers"], 0)
+    # Node frames are outside the fault model and junk never uses their identifiers, so the
+    # plant rejects none of them, also across a node restart (E2E re-synchronised on booting).
+    expect("node frames the plant rejected", s["rx_rejected"], 0)
+    if s["late_answers"] > a.max_late: fails.append(f"late answers {s['late_answers']} > {a.max_late}")
 elif s["status_frames"] < 0.9 * s["answered"]:
     fails.append("PlannerStatus missing for > 10 % of answers")
 
@@ -125,15 +137,35 @@ if a.max_handback is not None:
     if not 0 <= sil["handback_max_steps"] <= a.max_handback:
         fails.append(f"a fresh plan {sil['handback_max_steps']} steps after a silence > {a.max_handback}")
 
+if a.max_outage_answer is not None:
+    o = s["outage"]
+    print(f"hil_check[{a.name}]: outages {o}; node clock steps {n.get('clock_steps')}, "
+          f"interface down seen {n.get('interface_down')}")
+    if o["windows"] == 0 or o["steps"] == 0: fails.append("--max-outage-answer on a run without outages")
+    expect("outage steps that are misses", o["misses"], o["steps"])
+    if not 0 <= o["answer_after_max_steps"] <= a.max_outage_answer:
+        fails.append(f"answered again {o['answer_after_max_steps']} steps after an outage > {a.max_outage_answer}")
+    if o["iface_downs"] > 0 and n.get("interface_down", 0) < 1:
+        fails.append("the interface went down but the node never saw it")
+
+if a.clock_steps is not None:
+    expect("bus clock steps applied", s["clock_steps"], a.clock_steps)
+    expect("node clock steps", n.get("clock_steps"), a.clock_steps)
+
 if a.exact_log:
     logged = d["frames"]
-    sent = s["frames_sent"] + n["sent"] + end_marker
+    # Frames refused while the interface was down never reached the bus.
+    sent = s["frames_sent"] + n["sent"] - n.get("sends_while_down", 0) + end_marker
     print(f"hil_check[{a.name}]: candump logged {logged} + dropped {d['candump_dropped']} frames; "
           f"sent: plant {s['frames_sent']} + node {n['sent']} + end marker = {sent}")
     expect("unparsable candump lines", d["unparsed"], 0)
     expect("logged + candump-dropped frames", logged + d["candump_dropped"], sent)
     m = d["messages"]
-    if d["candump_dropped"] == 0:
+    refused = s["outage"]["sends_while_down"]
+    if refused:
+        print(f"hil_check[{a.name}]: {refused} plant sends refused while the interface was down: "
+              "per-message log counts not compared")
+    elif d["candump_dropped"] == 0:
         on_bus_apex = A["sent"] - A["dropped"] + A["duplicated"] + stop_frames
         expect("logged ApexState ok", m["ApexState"]["ok"], on_bus_apex - A["corrupted"])
         expect("logged ApexState CRC rejections", m["ApexState"]["crc"], A["corrupted"] + junk["ApexState"])

@@ -339,6 +339,70 @@ TEMPLATE_TEST_CASE("node: a missing apex is answered from the predicted state, o
   CHECK(r.answer(8).first.apex_seq == 14);
 }
 
+TEMPLATE_TEST_CASE("node: a clock step is not elapsed time: no prediction, no expired goal", "[node]", double,
+                   float) {
+  NodeConfig<TestType> cfg = base_config<TestType>();
+  cfg.missing_state_timeout_us = 20000;
+  cfg.goal_timeout_us = 300000;
+  Rig<TestType> r(cfg);
+  auto tick_at = [&](std::uint64_t t) {
+    r.clock.t = t;
+    r.node->tick(r.clock);
+    r.drain();
+  };
+  r.goal(1.05, 0.3);
+  r.apex(1, 1.05, 0.2);
+  r.clock.t += 100000;  // period 100 ms
+  r.goal(1.05, 0.3);
+  r.apex(2, 1.05, 0.2);
+  REQUIRE(r.out.size() == 4);
+  tick_at(r.clock.t + 50000);  // a reading between two apexes, as a lockstep plant's clock frame
+  // Forward by 10 s (plus the 50 ms that really passed): without the step rule apex 3 would be
+  // "missing" and the goal 10 s old.
+  const std::uint64_t jumped = r.clock.t + 10050000;
+  tick_at(jumped);
+  CHECK(r.out.size() == 4);
+  CHECK(r.node->counters().clock_steps == 1);
+  r.apex(3, 1.05, 0.2);  // at the jumped time; its E2E sequence restarted: initial, usable
+  REQUIRE(r.out.size() == 6);
+  CHECK_FALSE(r.answer(4).first.fallback);
+  CHECK(r.node->last_decision().reason == FallbackReason::none);
+  // An interval across the step is not a period: apex 4 is expected 100 ms after apex 3, not
+  // after the re-based time of the last reading.
+  tick_at(jumped + 99999);  // with a 50 ms "period" apex 4 would be missing since + 70 ms
+  CHECK(r.out.size() == 6);
+  r.clock.t = jumped + 100000;
+  r.goal(1.05, 0.3);
+  r.apex(4, 1.05, 0.2);
+  REQUIRE(r.out.size() == 8);
+  CHECK_FALSE(r.answer(6).first.fallback);
+  // Backward, below every time seen (a plant whose clock restarted): the timers follow.
+  const std::uint64_t back = 500000;
+  tick_at(back);
+  CHECK(r.node->counters().clock_steps == 2);
+  tick_at(back + 119999);
+  CHECK(r.out.size() == 8);
+  tick_at(back + 120000);  // apex 5 is missing on the re-based grid
+  REQUIRE(r.out.size() == 10);
+  CHECK(r.answer(8).first.apex_seq == 5);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_state);
+  // The goal timeout runs on across both steps: the goal was adopted at the last reading
+  // before the backward step, so it is 250 ms old at back + 250 ms and expired (> 300 ms) at
+  // back + 310 ms.
+  r.clock.t = back + 250000;
+  std::size_t from = r.out.size();
+  r.apex(6, 1.05, 0.2);
+  CHECK(r.node->last_decision().reason != FallbackReason::missing_goal);
+  CHECK(r.out.size() == from + 2);
+  r.clock.t = back + 310000;
+  from = r.out.size();
+  r.apex(7, 1.05, 0.2);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_goal);
+  CHECK(r.out.size() == from + 2);
+  // Ordinary advances are not steps.
+  CHECK(r.node->counters().clock_steps == 2);
+}
+
 TEST_CASE("node: a tick's missing-state answer is queued before its heartbeat", "[node]") {
   NodeConfig<double> cfg = base_config<double>();
   cfg.missing_state_timeout_us = 10000;

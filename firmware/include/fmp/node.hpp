@@ -59,6 +59,11 @@
 // - Bad frames (decode errors, E2E rejections) are counted per message and reason, ignored.
 // - Heartbeats every heartbeat_period_us from tick(): operational after a plan, degraded
 //   after a fallback, booting before the first answer.
+// - Clock steps: a reading earlier than the last one, or more than `clock_step_us` after it, is
+//   a step of the clock (a time-sync correction, the plant's clock restarting), not elapsed
+//   time. The node then shifts its timers (expected apex, goal age, heartbeat) by the jump and
+//   restarts E2E sequence tracking, so no timeout fires and no missing apex is predicted
+//   because of the jump. Heartbeat Uptime keeps following the clock.
 //
 // Firmware rules: header-only, no heap, no exceptions, fixed sizes; the outbox has a fixed
 // capacity (overflow counted, the newest frame dropped).
@@ -92,6 +97,8 @@ struct NodeConfig {
                                               // answer a missing apex
   std::uint8_t max_predicted = 3;             // consecutive predicted answers at most
   std::uint8_t max_delta_counter = 6;         // E2E: accepted counter jump (lost frames + 1)
+  std::uint64_t clock_step_us = 1000000;      // a forward jump between two calls larger than
+                                              // this is a clock step (0: only backward ones)
   Scalar fallback_epsilon = Scalar(-1);       // validity threshold of previous_plan;
                                               // < -0.5: use planner.epsilon
 };
@@ -154,6 +161,7 @@ struct NodeCounters {
   std::uint32_t goal_horizon_refused = 0;  // GoalCommands with a Horizon other than 0 or N
   std::uint32_t heartbeats = 0;
   std::uint32_t outbox_overflow = 0;
+  std::uint32_t clock_steps = 0;    // clock readings that jumped (see the header)
   std::uint64_t solve_us_max = 0;
   std::uint32_t fallbacks() const noexcept {
     return fallback_source[1] + fallback_source[2] + fallback_source[3];
@@ -259,6 +267,7 @@ class PlannerNode {
     }
     const std::uint64_t now = clock.now_us();
     if (!started_) start(now);
+    observe_clock(now);
     switch (f.id) {
       case can::kApexStateId: {
         const can::RxResult r = rx_apex_.on_frame(f, rx_time_us, now);
@@ -317,6 +326,7 @@ class PlannerNode {
     if (!ready_) return;
     const std::uint64_t now = clock.now_us();
     if (!started_) start(now);
+    observe_clock(now);
     if (cfg_.missing_state_timeout_us > 0 && has_last_ && apex_period_us_ > 0 && predicted_ < cfg_.max_predicted &&
         now >= expected_apex_us_ + apex_period_us_ + cfg_.missing_state_timeout_us) {
       // Predict the apex that did not arrive from the last state and action.
@@ -393,7 +403,27 @@ class PlannerNode {
   void start(std::uint64_t now) {
     started_ = true;
     start_us_ = now;
+    last_now_us_ = now;
     last_heartbeat_us_ = now - (cfg_.heartbeat_period_us > 0 ? cfg_.heartbeat_period_us : 0);
+  }
+
+  // Detects a clock step and re-bases every stored time by it (unsigned arithmetic wraps, so
+  // adding the difference shifts forward and backward alike).
+  void observe_clock(std::uint64_t now) {
+    const bool backward = now < last_now_us_;
+    const bool forward = cfg_.clock_step_us > 0 && now - last_now_us_ > cfg_.clock_step_us;
+    if (backward || forward) {
+      const std::uint64_t jump = now - last_now_us_;
+      expected_apex_us_ += jump;
+      goal_rx_us_ += jump;
+      last_heartbeat_us_ += jump;
+      last_apex_real_ = false;  // the interval to the next apex spans the step: not a period
+      rx_apex_.restart_sequence();
+      rx_goal_.restart_sequence();
+      rx_plant_hb_.restart_sequence();
+      ++counters_.clock_steps;
+    }
+    last_now_us_ = now;
   }
 
   // The node's per-message counters from one receive verdict.
@@ -565,7 +595,7 @@ class PlannerNode {
   can::NodeState state_ = can::NodeState::booting;
   Scalar eps_ = PlannerSettings<Scalar>{}.epsilon;  // setup() sets it
   Vec2 goal_ = Vec2::Zero(), last_state_ = Vec2::Zero(), last_action_ = Vec2::Zero();
-  std::uint64_t start_us_ = 0, last_heartbeat_us_ = 0;
+  std::uint64_t start_us_ = 0, last_heartbeat_us_ = 0, last_now_us_ = 0;
   std::uint64_t expected_apex_us_ = 0;  // reception (or, when predicted, expected) time of the last apex
   std::uint64_t apex_period_us_ = 0;    // 0: not measured yet
   std::uint16_t goal_id_ = 0, plan_seq_ = 0, last_seq_ = 0;

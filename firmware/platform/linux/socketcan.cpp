@@ -148,6 +148,7 @@ CanIoStatus SocketCan::send(const can::Frame& f, int timeout_ms) noexcept {
     }
     errno_ = errno;
     if (errno_ == EINTR) continue;
+    if (errno_ == ENETDOWN) return CanIoStatus::interface_down;
     if (errno_ != EAGAIN && errno_ != EWOULDBLOCK && errno_ != ENOBUFS) return CanIoStatus::send_error;
     // Queue full. CAN sockets report ENOBUFS without ever becoming unwritable, so waiting for
     // POLLOUT alone would spin: sleep briefly instead, until the deadline.
@@ -180,6 +181,8 @@ CanIoStatus SocketCan::receive(can::Frame& f, RxMeta& meta, int timeout_ms) noex
     if (n < 0) {
       errno_ = errno;
       if (errno_ == EINTR) continue;
+      // Reported once per down transition; the socket stays bound to the interface.
+      if (errno_ == ENETDOWN) return CanIoStatus::interface_down;
       if (errno_ != EAGAIN && errno_ != EWOULDBLOCK) return CanIoStatus::receive_error;
       if (timeout_ms == 0) return CanIoStatus::timeout;
       const int r = wait_fd(fd_, POLLIN, timeout_ms);

@@ -75,6 +75,9 @@ class RxChannel {
     return n;
   }
   constexpr const E2EChecker& e2e() const noexcept { return e2e_; }
+  // Forgets the counter sequence and its timing (the next frame is `initial`): for a receiver
+  // whose clock stepped, or whose sender restarted. Counts and the latest value are kept.
+  constexpr void restart_sequence() noexcept { e2e_.reset(); }
 
  private:
   E2EChecker e2e_{};

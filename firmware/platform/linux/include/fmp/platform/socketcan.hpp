@@ -32,6 +32,8 @@ enum class CanIoStatus : std::uint8_t {
   bus_error = 8,          // an error frame arrived (controller/bus problem); meta.error_class
   unsupported_frame = 9,  // a frame this transport cannot represent (e.g. CAN FD) was skipped
   bad_frame = 10,         // send() refused a frame (dlc > 8, id too wide)
+  interface_down = 11,    // the interface is administratively down (ENETDOWN): the socket stays
+                          // bound and works again once the interface is up; retry later
 };
 
 constexpr const char* to_string(CanIoStatus s) noexcept {
@@ -47,6 +49,7 @@ constexpr const char* to_string(CanIoStatus s) noexcept {
     case CanIoStatus::bus_error: return "bus_error";
     case CanIoStatus::unsupported_frame: return "unsupported_frame";
     case CanIoStatus::bad_frame: return "bad_frame";
+    case CanIoStatus::interface_down: return "interface_down";
   }
   return "unknown";
 }
