@@ -1,6 +1,10 @@
 // plan: footstep plans for tasks y0,xd0,yg,xdg (CSV on stdin, optional header), one row each.
 //   plan [--horizon N] [--objective state|none] [--margin on|off] [--epsilon E]
 //        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
+//        [--time-budget-us B]
+// --time-budget-us: each solve stops with status time_limit once B us of wall time are spent
+// (solve_us shows the time each took). The plans then depend on the machine and its load;
+// without it they are a function of the input only.
 #include <iostream>
 
 #include "cli/args.hpp"
@@ -23,6 +27,7 @@ int run(const host::Args& args, int horizon, unsigned threads) {
   const std::string hess = args.str("hessian", s.sqp.hessian == SqpHessian::exact ? "exact" : "bfgs");
   if (hess != "exact" && hess != "bfgs") throw host::UsageError("--hessian must be 'exact' or 'bfgs'");
   s.sqp.hessian = hess == "exact" ? SqpHessian::exact : SqpHessian::bfgs;
+  s.sqp.time_budget_us = static_cast<std::uint64_t>(args.integer("time-budget-us", 0, 0, 100000000L));
   if (validate(s) != Status::solved) throw host::UsageError("invalid settings (is --epsilon within [-1, 1]?)");
   return host::run_csv_filter(std::cin, std::cout, std::cerr, "plan", {"y0", "xd0", "yg", "xdg"},
                               host::plan_csv_header(horizon),
@@ -35,12 +40,13 @@ int run(const host::Args& args, int horizon, unsigned threads) {
 const char* kUsage =
     "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
     "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
-    "            < tasks.csv\n"
+    "            [--time-budget-us B] < tasks.csv\n"
     "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row.\n";
 
 int main(int argc, char** argv) {
   return host::run_tool("plan", kUsage, argc, argv, [&] {
-    host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads"});
+    host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads",
+                                    "time-budget-us"});
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));
     const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
     const std::string prec = args.str("precision", "double");

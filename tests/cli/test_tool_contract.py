@@ -137,6 +137,14 @@ class Specific(unittest.TestCase):
 
     def rows_plan(self):
         self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,nan,0.6\n")
+        # A budget that no solve can meet: the row says time_limit (no cold solve converges
+        # before its first iteration).
+        r = run(["--time-budget-us", "1"], stdin="y0,xd0,yg,xdg\n1.05,0.3,1.08,0.6\n")
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        header, row = r.stdout.splitlines()[:2]
+        self.assertEqual(dict(zip(header.split(","), row.split(",")))["status"], "time_limit", r.stdout)
+        r = run(["--time-budget-us", "-5"], stdin="1.05,0.3,1.08,0.6\n")
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
 
     def rows_feasibility(self):
         self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,1.08,\n")

@@ -199,3 +199,50 @@ TEMPLATE_TEST_CASE("QP degenerate: duplicated and redundant constraints", "[qp][
     expect_kkt(p, r);
   }
 }
+
+namespace {
+// Each reading advances one tick: time counts the deadline's checks.
+struct TickClock {
+  mutable std::uint64_t t = 0;
+  std::uint64_t now_us() const noexcept { return ++t; }
+};
+}  // namespace
+
+TEMPLATE_TEST_CASE("QP deadline: checked on entry and every few active-set changes, time_limit once passed",
+                   "[qp][random][deadline]", float, double) {
+  using Solver = fmp::QpSolver<TestType, NV, NE, NI>;
+  static typename Solver::Workspace w;
+  std::mt19937 rng(7);
+  int long_solves = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const P<TestType> p = random_qp<TestType>(rng, NV, trial % 3, NI, NV);
+    INFO("trial " << trial);
+    REQUIRE(Solver::setup(w, p, {}) == fmp::Status::solved);
+    fmp::QpResult<TestType, NV, NE, NI> free_run, r;
+    REQUIRE(Solver::solve(w, {}, free_run, nullptr) == fmp::Status::solved);
+    // A deadline that never passes changes nothing.
+    TickClock never;
+    const fmp::Deadline far = fmp::Deadline::on(never, ~std::uint64_t(0));
+    REQUIRE(Solver::solve(w, {}, r, nullptr, &far) == fmp::Status::solved);
+    CHECK(r.iterations == free_run.iterations);
+    CHECK(r.x == free_run.x);
+    // Passed before the start: no work at all.
+    TickClock late;
+    const fmp::Deadline gone = fmp::Deadline::on(late, 0);
+    CHECK(Solver::solve(w, {}, r, nullptr, &gone) == fmp::Status::time_limit);
+    CHECK(r.iterations == 0);
+    // Passing at the second reading (the entry check is the first): the solve stops at the
+    // first check after it, kDeadlineCheckInterval changes in, if it had not converged by then.
+    TickClock tick;
+    const fmp::Deadline soon = fmp::Deadline::on(tick, 2);
+    const fmp::Status st = Solver::solve(w, {}, r, nullptr, &soon);
+    if (free_run.iterations > fmp::kDeadlineCheckInterval) {
+      ++long_solves;
+      CHECK(st == fmp::Status::time_limit);
+      CHECK(r.iterations == fmp::kDeadlineCheckInterval);
+    } else {
+      CHECK(st == fmp::Status::solved);
+    }
+  }
+  CHECK(long_solves >= 5);  // the cut-short case is exercised
+}

@@ -115,10 +115,15 @@ TEST_CASE("SQP iteration cap and time budget (fake clock)", "[sqp][limits]") {
   CHECK(r.iterations == 2);
   CHECK(r.status == fmp::Status::iteration_limit);
   s = {};
-  s.time_budget_us = 35;  // start reading + 3 iterations of 10 us each
+  // Every reading is 10 us of "work": the solve stops at the first reading at or past the
+  // deadline (t0 + budget), or earlier when the next iteration would not fit; none after.
+  s.time_budget_us = 200;
   FakeClock clock;
   CHECK(Solver::solve(P{}, s, P::x0(), ws, r, clock) == fmp::Status::time_limit);
-  CHECK(r.iterations == 3);
+  const std::uint64_t t0 = 10;  // the solve's first reading
+  CHECK(clock.t <= t0 + s.time_budget_us + 10);
+  CHECK(r.iterations >= 2);  // it did work until then
+  CHECK(r.x.allFinite());
   // Without a budget the same fake clock changes nothing.
   s.time_budget_us = 0;
   CHECK(Solver::solve(P{}, s, P::x0(), ws, r, clock) == fmp::Status::solved);

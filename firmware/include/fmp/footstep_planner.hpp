@@ -25,6 +25,7 @@
 #include <type_traits>
 
 #include "fmp/clock.hpp"
+#include "fmp/deadline.hpp"
 #include "fmp/linalg/symmetric_eigen.hpp"
 #include "fmp/margin_search.hpp"
 #include "fmp/mlp.hpp"
@@ -543,13 +544,17 @@ class FootstepPlanner {
     // and nearly every warm replan).
     Vec2 a0 = Vec2::Zero();
     bool have_a0 = false;
+    const std::uint64_t budget = settings_.sqp.time_budget_us;
+    const Deadline deadline = budget > 0 ? Deadline::on(clock, t0 + budget) : Deadline{};
     if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
       const Scalar threshold = nlp_.epsilon - settings_.precheck_slack;
       const Vec2 guess_a0 = Nlp::from_scaled(start.x).template segment<2>(Nlp::action_index(0));
       if (!(first_step_margin(s0, guess_a0) >= threshold)) {
         Scalar best = Scalar(0);
-        a0 = first_step_search(s0, best);
+        bool late = false;
+        a0 = first_step_search(s0, best, deadline, late);
         have_a0 = true;
+        if (late) return out_of_time(start, out, clock, t0);
         if (best < threshold) return declare_infeasible(s0, goal, a0, out, clock, t0);
       }
     }
@@ -557,16 +562,24 @@ class FootstepPlanner {
     if (warm) first.max_iter = std::min(first.max_iter, settings_.replan_max_iter);
     if (first.time_budget_us > 0) {
       const std::uint64_t spent = clock.now_us() - t0;
-      first.time_budget_us = spent < first.time_budget_us ? first.time_budget_us - spent : 1;
+      // A solve begins with an evaluation of the derivatives, which no check can cut short:
+      // not started when the last one measured would not fit.
+      if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent)
+        return out_of_time(start, out, clock, t0);
+      first.time_budget_us -= spent;
     }
     Status st = Solver::solve(nlp_, first, start, workspace_, result_, clock);
+    if (result_.evaluation_us > 0) evaluation_us_ = result_.evaluation_us;
     // A cold solve declared infeasible by the SQP may have met a local least-violation point:
     // one restart from a second guess that starts with the largest-margin first action.
-    if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible) {
-      if (!have_a0) {
-        Scalar best = Scalar(0);
-        a0 = first_step_search(s0, best);
-      }
+    bool late = false;
+    if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !have_a0) {
+      Scalar best = Scalar(0);
+      a0 = first_step_search(s0, best, deadline, late);
+    }
+    // The restart is an extra chance, not part of the verdict: no time for it leaves the
+    // first solve's verdict.
+    if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !late) {
       SqpSettings<Scalar> again = settings_.sqp;
       again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
       // A restart that is elastic in each of its first 3 iterations with at least 80 % of the
@@ -580,7 +593,7 @@ class FootstepPlanner {
       const std::uint64_t spent = clock.now_us() - t0;
       bool time_left = true;
       if (again.time_budget_us > 0) {
-        time_left = spent < again.time_budget_us;
+        time_left = spent < again.time_budget_us && evaluation_us_ <= again.time_budget_us - spent;
         again.time_budget_us = time_left ? again.time_budget_us - spent : 1;
       }
       if (time_left) {
@@ -620,9 +633,17 @@ class FootstepPlanner {
   }
 
   // Largest first-step margin over the action box (grid 9 x 5, two 3 x 3 refinements: 61
-  // evaluations of M, forward only).
-  Vec2 first_step_search(const Vec2& s0, Scalar& best) const {
-    auto margin = [this](const Vec2& s, const Vec2& a) {
+  // evaluations of M, forward only). Once the deadline has passed (checked every
+  // kDeadlineCheckInterval evaluations) the search stops evaluating and sets `late`: its
+  // result is then no verdict.
+  Vec2 first_step_search(const Vec2& s0, Scalar& best, const Deadline& deadline, bool& late) const {
+    int evaluations = 0;
+    late = false;
+    auto margin = [&](const Vec2& s, const Vec2& a) {
+      if (late || (evaluations++ % kDeadlineCheckInterval == 0 && deadline.passed())) {
+        late = true;
+        return -std::numeric_limits<Scalar>::infinity();
+      }
       typename Mlp<Scalar, MModel>::Input in;
       typename Mlp<Scalar, MModel>::Output m;
       in << s(0), s(1), a(0), a(1);
@@ -630,6 +651,19 @@ class FootstepPlanner {
       return m(0);
     };
     return max_margin_action_grid<Scalar, Box, 9, 5, 3>(margin, s0, &best);
+  }
+
+  // The time budget ran out before the SQP started: the plan is the start guess, unsolved.
+  template <class Clock>
+  Status out_of_time(const typename Solver::Start& start, PlanType& out, const Clock& clock, std::uint64_t t0) {
+    result_ = typename Solver::Result{};
+    result_.status = Status::time_limit;
+    result_.x = start.x;
+    has_previous_ = false;
+    static_cast<void>(fill(result_, out));  // unsolved either way; NaN marks what failed
+    out.status = Status::time_limit;
+    out.solve_us = clock.now_us() - t0;
+    return Status::time_limit;
   }
 
   // No first action satisfies the margin: the result is the cold-start guess with the
@@ -707,6 +741,7 @@ class FootstepPlanner {
   typename Solver::Result result_{};
   bool ready_ = false;
   bool has_previous_ = false;
+  std::uint64_t evaluation_us_ = 0;  // the last budgeted solve's evaluation of the derivatives
 };
 
 }  // namespace fmp

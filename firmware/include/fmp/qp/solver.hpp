@@ -176,7 +176,10 @@ class QpSolver {
     return Status::solved;
   }
 
-  static Status solve(Workspace& w, const Settings& s, Result& res, const ActiveSet* warm) {
+  // deadline: optional; once it has passed the solve stops with Status::time_limit (checked on
+  // entry and every kDeadlineCheckInterval active-set changes).
+  static Status solve(Workspace& w, const Settings& s, Result& res, const ActiveSet* warm,
+                      const Deadline* deadline = nullptr) {
     res = Result{};
     if (validate(s) != Status::solved) return res.status = Status::bad_settings;
     if (!w.ready) return res.status = Status::bad_input;
@@ -185,6 +188,8 @@ class QpSolver {
     w.x.setZero();
     w.q = 0;
     w.state.fill(0);
+    w.deadline = deadline != nullptr && deadline->armed() ? deadline : nullptr;
+    if (w.deadline != nullptr && w.deadline->passed()) return finish(w, res, Status::time_limit);
     if (w.trivially_infeasible) return finish(w, res, Status::infeasible);
     w.xprox.setZero();
     set_g0(w);
@@ -233,6 +238,10 @@ class QpSolver {
     const Scalar s = a * a + b * b;
     if (s > std::numeric_limits<Scalar>::min() && s <= std::numeric_limits<Scalar>::max()) return std::sqrt(s);
     return std::hypot(a, b);
+  }
+  static bool deadline_passed(const Workspace& w) {
+    return w.deadline != nullptr && w.iterations % kDeadlineCheckInterval == 0 && w.iterations > 0 &&
+           w.deadline->passed();
   }
   static bool bound_ok(Scalar lo, Scalar hi) {
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
@@ -557,6 +566,7 @@ class QpSolver {
         if (!finite(w.x(i))) return Status::numerical_failure;
       if (worst < 0) return Status::solved;
       if (w.iterations >= s.max_iter) return Status::iteration_limit;
+      if (deadline_passed(w)) return Status::time_limit;
       drop_active(w, worst);
       ++w.iterations;
     }
@@ -595,6 +605,7 @@ class QpSolver {
       Scalar uplus = Scalar(0);
       while (true) {
         if (w.iterations >= s.max_iter) return Status::iteration_limit;
+        if (deadline_passed(w)) return Status::time_limit;
         const Scalar bp = load_normal(w, p, ps);
         const Scalar dep = compute_d(w, p, ps);
         const int q = w.q;
@@ -646,6 +657,7 @@ class QpSolver {
   }
   static Status finish(Workspace& w, Result& res, Status st) {
     const int n = w.n;
+    w.deadline = nullptr;  // it pointed into the caller's frame
     res.status = st;
     res.iterations = w.iterations;
     res.x.setZero();

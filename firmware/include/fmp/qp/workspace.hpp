@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdint>
 
+#include "fmp/deadline.hpp"
+
 namespace fmp {
 
 template <typename Scalar, int NV, int NE, int NI>
@@ -55,6 +57,7 @@ struct QpWorkspace {
   Vec x = Vec::Zero(), xprox = Vec::Zero(), g0 = Vec::Zero();
   Vec d = Vec::Zero(), z = Vec::Zero(), r = Vec::Zero(), np = Vec::Zero(), y = Vec::Zero();
   int iterations = 0;
+  const Deadline* deadline = nullptr;  // set for the duration of one solve (nullptr: none)
 };
 
 }  // namespace fmp

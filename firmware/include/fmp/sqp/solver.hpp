@@ -32,6 +32,7 @@
 #include <utility>
 
 #include "fmp/clock.hpp"
+#include "fmp/deadline.hpp"
 #include "fmp/linalg/symmetrize.hpp"
 #include "fmp/qp.hpp"
 #include "fmp/sqp/types.hpp"
@@ -55,6 +56,7 @@ struct SqpWorkspace {
   typename QpE::Workspace qp{};
   typename QpE::Result qp_result{};
   typename QpE::Result eqp_result{};  // elastic QP with the objective
+  std::uint64_t evaluation_us = 0;    // budgeted solves: the last evaluation of the derivatives
   typename QpE::Result fqp_result{};  // pure feasibility QP
   NlpEvaluation<Scalar, NX, NE, NI> ev{}, trial{};
   Eigen::Matrix<Scalar, NX, NX> B = Eigen::Matrix<Scalar, NX, NX>::Identity();
@@ -183,6 +185,9 @@ class SqpSolver {
     const bool exact = set.hessian == SqpHessian::exact;
     if (exact && !sqp_detail::has_hessian<Problem>::value) return res.status = Status::bad_settings;
     const std::uint64_t t0 = clock.now_us();
+    // The budget is checked at the top of every iteration, inside every QP solve, and before
+    // every line-search trial after the first (docs/design-notes.md, "Deadlines").
+    const Deadline deadline = set.time_budget_us > 0 ? Deadline::on(clock, t0 + set.time_budget_us) : Deadline{};
     prob.bounds(w.xl, w.xu);
     for (int i = 0; i < NX; ++i) {
       if (std::isnan(w.xl(i)) || std::isnan(w.xu(i)) || w.xl(i) > w.xu(i) ||
@@ -214,6 +219,12 @@ class SqpSolver {
     // the same pass as the first evaluation when the problem can do both at once.
     bool hessian_ready = false;  // exact: w.B already is the Hessian at x, current multipliers
     if (!full_evaluation(prob, w, exact, hessian_ready)) return finish(w, res, Status::numerical_failure, 0, 0);
+    // The first iteration's cost, before one has been measured: at least this evaluation's.
+    // (Clock readings are shared between the checks: a clock may count them as work.)
+    std::uint64_t reading = set.time_budget_us > 0 ? clock.now_us() : 0;
+    const std::uint64_t first_evaluation_us = reading - t0;
+    w.evaluation_us = set.time_budget_us > 0 ? first_evaluation_us : 0;
+    bool have_reading = set.time_budget_us > 0;  // `reading` is the time now
     Scalar nu = set.penalty_init;
     if (start.has_multipliers) nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w)), set.penalty_max);
     w.qp_result.active.clear();
@@ -226,15 +237,35 @@ class SqpSolver {
     bool ev_full = true;          // w.ev holds grad f and the Jacobians at x (not only values)
     Scalar run_viol = Scalar(0);  // l1 violation when the current elastic run started
     bool last_full_step = true;   // the last line search took its first trial (speculate again)
+    std::uint64_t iteration_start_us = t0;
+    std::uint64_t full_evaluation_us = first_evaluation_us;  // the last evaluation of the derivatives
     for (int it = 0;; ++it) {
       res.iterations = it;
       res.elastic_iterations = elastic_its;
       res.penalty = nu;
+      // The budget, before any work of this iteration: stop when it is spent, and do not start
+      // an evaluation of the derivatives (the largest unit no check can cut) that the last
+      // one's duration says would overrun it.
+      const bool budgeted = set.time_budget_us > 0;
+      std::uint64_t last_iteration_us = 0;
+      if (budgeted) {
+        const std::uint64_t now = have_reading ? reading : clock.now_us(), spent = now - t0;
+        have_reading = false;
+        last_iteration_us = it > 0 ? now - iteration_start_us : first_evaluation_us;
+        iteration_start_us = now;
+        if (spent >= set.time_budget_us || (!ev_full && full_evaluation_us > set.time_budget_us - spent))
+          return finish(w, res, Status::time_limit, it, elastic_its);
+      }
       // After a values-only trial: the derivatives at the accepted x (with the Hessian for the
       // multipliers the next QP uses, in the same pass, when the problem can).
       if (!ev_full) {
         if (!full_evaluation(prob, w, exact && !identity_step, hessian_ready))
           return finish(w, res, Status::numerical_failure, it, elastic_its);
+        if (budgeted) {
+          reading = clock.now_us();
+          have_reading = true;
+          w.evaluation_us = full_evaluation_us = reading - iteration_start_us;
+        }
         ev_full = true;
       }
       // Converged with the current multipliers?
@@ -242,8 +273,12 @@ class SqpSolver {
       if (it >= set.max_iter) return finish(w, res, Status::iteration_limit, it, elastic_its);
       if (it == set.abandon_iter && elastic_its >= set.abandon_elastic && violation_inf(w, w.ev) >= set.abandon_violation)
         return finish(w, res, Status::infeasible, it, elastic_its);
-      if (set.time_budget_us > 0 && clock.now_us() - t0 >= set.time_budget_us)
-        return finish(w, res, Status::time_limit, it, elastic_its);
+      // Not converged: start the step only if one as long as the last iteration fits.
+      if (budgeted) {
+        const std::uint64_t now = have_reading ? reading : clock.now_us();
+        have_reading = false;
+        if (now - t0 + last_iteration_us > set.time_budget_us) return finish(w, res, Status::time_limit, it, elastic_its);
+      }
       if (exact) {
         if (identity_step) {
           w.B.setIdentity();
@@ -257,7 +292,7 @@ class SqpSolver {
       const Scalar viol = violation_l1(w.ev);
       Scalar lin_viol = Scalar(0);  // linearised l1 violation at d
       bool elastic = false, feasibility_only = false;
-      Status qs = solve_qp(w, set, warm_qp);
+      Status qs = solve_qp(w, set, warm_qp, deadline);
       warm_qp = true;
       // Only an inconsistent linearisation goes elastic; any other QP failure ends the solve.
       if (qs != Status::solved && qs != Status::infeasible) return qp_failure(w, res, qs, it, elastic_its);
@@ -289,12 +324,12 @@ class SqpSolver {
         // violation it meets the steering test below whatever the feasibility QP would find
         // (that can remove at most all of it), and nothing can be stationary: the feasibility
         // QP is skipped.
-        qs = solve_elastic(w, set, w.eqp_result, nu, true);
+        qs = solve_elastic(w, set, w.eqp_result, nu, true, deadline);
         if (qs != Status::solved) return qp_failure(w, res, qs, it, elastic_its);
         const typename Workspace::QpE::Result* step = &w.eqp_result;
         if (viol - slack_sum(w.eqp_result) < Scalar(0.1) * viol) {
           // Can the linearised violation be reduced at all?
-          qs = solve_elastic(w, set, w.fqp_result, Scalar(1), false);
+          qs = solve_elastic(w, set, w.fqp_result, Scalar(1), false, deadline);
           if (qs != Status::solved) return qp_failure(w, res, qs, it, elastic_its);
           const Scalar best_reduction = viol - slack_sum(w.fqp_result);
           const bool stationary_violation =
@@ -307,7 +342,7 @@ class SqpSolver {
           bool ok = viol - slack_sum(w.eqp_result) >= Scalar(0.1) * best_reduction;
           while (!ok && nu < set.penalty_max) {
             nu = std::min(nu * Scalar(10), set.penalty_max);
-            qs = solve_elastic(w, set, w.eqp_result, nu, true);
+            qs = solve_elastic(w, set, w.eqp_result, nu, true, deadline);
             if (qs != Status::solved) return qp_failure(w, res, qs, it, elastic_its);
             ok = viol - slack_sum(w.eqp_result) >= Scalar(0.1) * best_reduction;
           }
@@ -352,6 +387,7 @@ class SqpSolver {
         // A step that rounds back to x is no step: "accepting" it (phi == phi0 passes the
         // Armijo test) would repeat the same iteration until max_iter (seen in float).
         if (alpha * dn <= min_step) break;
+        if (bt > 0 && deadline.passed()) return finish(w, res, Status::time_limit, it, elastic_its);
         for (int i = 0; i < NX; ++i) w.xt(i) = std::min(std::max(w.x(i) + alpha * w.d(i), w.xl(i)), w.xu(i));
         const bool speculate =
             bt == 0 && last_full_step && exact && set.speculative_step && sqp_detail::has_fused<Problem>::value;
@@ -540,16 +576,16 @@ class SqpSolver {
     if (ok) w.z = z_used;
     return ok;
   }
-  static Status solve_qp(Workspace& w, const Settings& set, bool warm) {
+  static Status solve_qp(Workspace& w, const Settings& set, bool warm, const Deadline& deadline) {
     using QpE = typename Workspace::QpE;
     Status st = QpE::setup_from(w.qp, sqp_detail::RegularQp<Scalar, NX, NE, NI>{w}, set.qp);
     if (st != Status::solved) return st;
     const auto active = w.qp_result.active;
-    return QpE::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr);
+    return QpE::solve(w.qp, set.qp, w.qp_result, warm ? &active : nullptr, &deadline);
   }
   // Elastic QP. with_objective = false: pure feasibility (grad term dropped).
   static Status solve_elastic(Workspace& w, const Settings& set, typename Workspace::QpE::Result& out, Scalar weight,
-                              bool with_objective) {
+                              bool with_objective, const Deadline& deadline) {
     Scalar bmax = Scalar(1);
     for (int i = 0; i < NX && with_objective; ++i) bmax = std::max(bmax, std::abs(w.B(i, i)));
     // The feasibility QP uses the identity metric: its reduction ~ |violation slope|^2 / 2
@@ -559,7 +595,7 @@ class SqpSolver {
     Status st = QpE::setup_from(w.qp, sqp_detail::ElasticQp<Scalar, NX, NE, NI>{w, weight, delta, with_objective}, set.qp);
     if (st != Status::solved) return st;
     const auto active = out.active;
-    return QpE::solve(w.qp, set.qp, out, &active);
+    return QpE::solve(w.qp, set.qp, out, &active, &deadline);
   }
   static Scalar slack_sum(const typename Workspace::QpE::Result& r) {
     Scalar s = Scalar(0);
@@ -589,15 +625,17 @@ class SqpSolver {
     symmetrize(w.B);
     if (!w.B.allFinite()) w.B.setIdentity();
   }
-  // A QP that failed (anything but solved): an iteration cap stays an iteration cap, the rest
-  // is a numerical failure of the SQP; the QP's status is kept in the result.
+  // A QP that failed (anything but solved): an iteration cap stays an iteration cap, a spent
+  // time budget a time limit, the rest is a numerical failure of the SQP; the QP's status is
+  // kept in the result.
   static Status qp_failure(Workspace& w, Result& res, Status qp, int it, int elastic_its) {
     res.qp_status = qp;
-    return finish(w, res, qp == Status::iteration_limit ? Status::iteration_limit : Status::numerical_failure, it,
-                  elastic_its);
+    const Status st = qp == Status::iteration_limit || qp == Status::time_limit ? qp : Status::numerical_failure;
+    return finish(w, res, st, it, elastic_its);
   }
   static Status finish(Workspace& w, Result& res, Status st, int it, int elastic_its) {
     res.status = st;
+    res.evaluation_us = w.evaluation_us;
     res.x = w.x;
     res.lambda_E = w.lE;
     res.lambda_I = w.lI;

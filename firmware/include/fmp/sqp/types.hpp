@@ -150,6 +150,9 @@ struct SqpResult {
   // When a QP subproblem failed and ended the solve (status iteration_limit or
   // numerical_failure), the QP's own status; solved otherwise.
   Status qp_status = Status::solved;
+  // Budgeted solves: how long the last evaluation of the derivatives took on the solve's
+  // clock (0 otherwise). A caller can skip a solve that its remaining budget cannot start.
+  std::uint64_t evaluation_us = 0;
 };
 
 }  // namespace fmp

@@ -1,0 +1,35 @@
+// A deadline on the caller's clock, for work below the templated solvers. It holds a pointer
+// to the clock and a function that reads it, so the QP solver and the planner's searches can
+// check it without a Clock template parameter of their own. Nothing is allocated; the clock
+// must outlive the Deadline (it lives for one solve).
+#pragma once
+#include <cstdint>
+
+namespace fmp {
+
+struct Deadline {
+  const void* clock = nullptr;
+  std::uint64_t (*read)(const void*) = nullptr;
+  std::uint64_t at_us = 0;
+
+  // No deadline: passed() is always false.
+  constexpr Deadline() noexcept = default;
+
+  template <class Clock>
+  static Deadline on(const Clock& c, std::uint64_t at_us) noexcept {
+    Deadline d;
+    d.clock = &c;
+    d.read = [](const void* p) noexcept { return static_cast<const Clock*>(p)->now_us(); };
+    d.at_us = at_us;
+    return d;
+  }
+
+  bool armed() const noexcept { return read != nullptr; }
+  bool passed() const noexcept { return read != nullptr && read(clock) >= at_us; }
+};
+
+// How often the QP's active-set loop and the planner's grid searches read the clock: every
+// this many iterations or evaluations (and once on entry).
+inline constexpr int kDeadlineCheckInterval = 8;
+
+}  // namespace fmp
