@@ -3,8 +3,9 @@
 //        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
 //        [--time-budget-us B]
 // --time-budget-us: each solve stops with status time_limit once B us of wall time are spent
-// (solve_us shows the time each took). The plans then depend on the machine and its load;
-// without it they are a function of the input only.
+// (solve_us shows the time each took); a0_safe says whether the first action of the plan, a
+// time_limit one included, is in the box with M(s0, a0) >= epsilon. The plans then depend on
+// the machine and its load; without it they are a function of the input only.
 #include <iostream>
 
 #include "cli/args.hpp"

@@ -73,9 +73,9 @@ void print_counters(const NodeCounters& c, std::FILE* out, std::uint64_t sends, 
                  name, r.accepted, r.rejected(), r.decode[2], r.decode[3], r.decode[4], r.e2e[3], r.e2e[4], r.e2e[5],
                  r.e2e[2], r.e2e[1]);
   };
-  std::fprintf(out, "node: ran %.1f s; answered %u: plans %u (cold %u warm %u), fallbacks %u (previous_plan %u "
-                    "max_margin %u hold %u)\n",
-               secs, c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
+  std::fprintf(out, "node: ran %.1f s; answered %u: plans %u (cold %u warm %u; cut short by the budget %u), "
+                    "fallbacks %u (previous_plan %u max_margin %u hold %u)\n",
+               secs, c.answered, c.plans, c.cold_starts, c.warm_starts, c.anytime, c.fallbacks(), c.fallback_source[1],
                c.fallback_source[2], c.fallback_source[3]);
   std::fprintf(out, "node: fallback reasons:");
   for (int i = 1; i < kFallbackReasonCount; ++i)
@@ -194,14 +194,14 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
                       "\"foreign\": %u, \"unexpected\": %u, \"stopped\": %u, \"goal_horizon_refused\": %u, \"heartbeats\": %u, "
                       "\"outbox_overflow\": %u, \"sent\": %llu, \"send_failures\": %llu, \"bus_errors\": %llu, "
                       "\"kernel_drops\": %u, \"clock\": \"%s\", \"max_solve_us\": %llu, \"interface_down\": %llu, "
-                      "\"sends_while_down\": %llu, \"clock_steps\": %u}\n",
+                      "\"sends_while_down\": %llu, \"clock_steps\": %u, \"anytime\": %u}\n",
                    c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
                    c.fallback_source[2], c.fallback_source[3], c.rx_errors(), c.foreign, c.unexpected, c.stopped,
                    c.goal_horizon_refused,
                    c.heartbeats, c.outbox_overflow, (unsigned long long)sends, (unsigned long long)send_fail,
                    (unsigned long long)bus_errors, bus.rx_dropped(), o.plant_clock ? "plant" : "wall",
                    (unsigned long long)c.solve_us_max, (unsigned long long)iface_down,
-                   (unsigned long long)send_iface_down, c.clock_steps);
+                   (unsigned long long)send_iface_down, c.clock_steps, c.anytime);
       std::fclose(f);
     }
   }

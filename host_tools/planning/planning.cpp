@@ -52,7 +52,7 @@ std::string plan_csv_header(int horizon) {
     h += ",a" + std::to_string(n) + "_alpha,a" + std::to_string(n) + "_dL";
     h += ",s" + std::to_string(n + 1) + "_y,s" + std::to_string(n + 1) + "_xd";
   }
-  return h;
+  return h + ",a0_safe";  // last, so that the columns before it keep their places
 }
 
 std::string plan_csv_row(const PlanRecord& r) {
@@ -62,7 +62,7 @@ std::string plan_csv_row(const PlanRecord& r) {
     s += ',' + format_double(r.alpha[n]) + ',' + format_double(r.dL[n]);
     s += ',' + format_double(r.y[n + 1]) + ',' + format_double(r.xd[n + 1]);
   }
-  return s;
+  return s + (r.first_action_safe ? ",1" : ",0");
 }
 
 }  // namespace fmp::host

@@ -31,6 +31,7 @@ struct PlanRecord {
   double min_margin = 0, max_violation = 0, objective = 0;
   int iterations = 0;
   std::uint64_t solve_us = 0;
+  bool first_action_safe = false;     // Plan::first_action_safe
 };
 
 template <typename Scalar, int N>
@@ -53,6 +54,7 @@ PlanRecord to_record(const Plan<Scalar, N>& p) {
   r.objective = double(p.objective);
   r.iterations = p.iterations;
   r.solve_us = p.solve_us;
+  r.first_action_safe = p.first_action_safe;
   return r;
 }
 

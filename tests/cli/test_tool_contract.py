@@ -142,7 +142,9 @@ class Specific(unittest.TestCase):
         r = run(["--time-budget-us", "1"], stdin="y0,xd0,yg,xdg\n1.05,0.3,1.08,0.6\n")
         self.assertEqual(r.returncode, EXIT_OK, r.stderr)
         header, row = r.stdout.splitlines()[:2]
-        self.assertEqual(dict(zip(header.split(","), row.split(",")))["status"], "time_limit", r.stdout)
+        cols = dict(zip(header.split(","), row.split(",")))
+        self.assertEqual(cols["status"], "time_limit", r.stdout)
+        self.assertIn(cols["a0_safe"], ("0", "1"), r.stdout)
         r = run(["--time-budget-us", "-5"], stdin="1.05,0.3,1.08,0.6\n")
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
 

@@ -176,7 +176,8 @@ Answers drain_and_check(Node& node, World& w, const CallContext& call) {
       w.next_counter_status = static_cast<std::uint8_t>((counter + 1u) % kCounterModulo);
       FMP_FUZZ_CHECK(s.apex_seq_lo == (last_action.apex_seq & 0xFFu));
       FMP_FUZZ_CHECK(s.fallback == last_action.fallback);
-      if (!s.fallback) FMP_FUZZ_CHECK(s.status == Status::solved);
+      // A plan-sourced answer is a solved plan, or the safe first action of one cut short.
+      if (!s.fallback) FMP_FUZZ_CHECK(s.status == Status::solved || s.status == Status::time_limit);
       expect_status = false;
     } else if (f.id == kPlannerHeartbeatId) {
       FMP_FUZZ_CHECK(call.is_tick && !expect_status);

@@ -403,6 +403,66 @@ TEMPLATE_TEST_CASE("node: a clock step is not elapsed time: no prediction, no ex
   CHECK(r.node->counters().clock_steps == 2);
 }
 
+TEMPLATE_TEST_CASE("node: a solve cut short by the budget answers with its first action only when it is safe",
+                   "[node][deadline]", double, float) {
+  struct TickClock {  // every reading costs 7 us
+    mutable std::uint64_t t = 1000000;
+    std::uint64_t now_us() const noexcept { return t += 7; }
+  };
+  using Node = PlannerNode<TestType, 4>;
+  auto node = std::make_unique<Node>();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> Y(0.8, 1.2), X(-1.0, 1.0), B(40, 400);
+  int anytime = 0, cut_and_fallback = 0;
+  for (int t = 0; t < 200; ++t) {
+    NodeConfig<TestType> cfg = base_config<TestType>();
+    cfg.solve_budget_us = static_cast<std::uint64_t>(B(rng));
+    cfg.fallback_reserve_us = 0;
+    REQUIRE(node->setup(cfg) == Status::solved);
+    TickClock clock;
+    TxChannel<ApexState> tx_apex;
+    TxChannel<GoalCommand> tx_goal;
+    GoalCommand g;
+    g.goal_id = 1;
+    g.y_goal = Y(rng);
+    g.xd_goal = X(rng);
+    node->on_frame(tx_goal.make(g), clock.t, clock);
+    ApexState a;
+    a.apex_seq = 1;
+    a.y = Y(rng);
+    a.xd = X(rng);
+    node->on_frame(tx_apex.make(a), clock.t, clock);
+    Frame f;
+    PlannedAction pa;
+    PlannerStatus ps;
+    int frames = 0;
+    while (node->outbox().pop(f)) {
+      ++frames;
+      if (f.id == kPlannedActionId) REQUIRE(decode(f, pa) == DecodeStatus::ok);
+      if (f.id == kPlannerStatusId) REQUIRE(decode(f, ps) == DecodeStatus::ok);
+    }
+    REQUIRE(frames == 2);
+    const auto& d = node->last_decision();
+    INFO("task " << t << " budget " << cfg.solve_budget_us << " status " << to_string(ps.status));
+    if (!pa.fallback) {
+      CHECK((ps.status == Status::solved || ps.status == Status::time_limit));
+      if (ps.status == Status::time_limit) {
+        ++anytime;
+        // Safe by an independent look: the node's own margin and return-map evaluations.
+        CHECK(node->margin(d.state, d.action) >= cfg.planner.epsilon);
+        CHECK(node->next_state_in_box(d.state, d.action));
+        CHECK(HopperBox<TestType>::contains_action(d.action(0), d.action(1)));
+      }
+    } else if (ps.status == Status::time_limit) {
+      ++cut_and_fallback;
+      CHECK(d.reason == FallbackReason::planner_failed);
+    }
+  }
+  CHECK(anytime > 0);          // both branches occur
+  CHECK(cut_and_fallback > 0);
+  CHECK(node->counters().anytime <= 1);  // per setup (counters reset): at most the last task's
+}
+
 TEST_CASE("node: a tick's missing-state answer is queued before its heartbeat", "[node]") {
   NodeConfig<double> cfg = base_config<double>();
   cfg.missing_state_timeout_us = 10000;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <random>
 
 #include <Eigen/Eigenvalues>
 
@@ -166,6 +167,61 @@ TEST_CASE("the time budget bounds a solve", "[planner]") {
   TickClock clock{0, 400};  // every clock reading costs 400 us
   CHECK(planner->plan({1.0, -0.5}, {1.15, 0.8}, p, clock) == Status::time_limit);
   CHECK(p.iterations <= 3);
+}
+
+TEMPLATE_TEST_CASE("budgets that cut solves short never yield an unsafe first action", "[planner][deadline]", double,
+                   float) {
+  // Every clock reading costs 7 us; budgets from 30 to 400 us cut most cold solves short.
+  // Whenever the planner calls the first action of its time_limit iterate safe, an
+  // independent evaluation of the margin model agrees, and the action is inside the box.
+  using S = TestType;
+  auto planner = std::make_unique<FootstepPlanner<S, 4>>();
+  Mlp<S, models::FailureMarginModel> M;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> Y(0.8, 1.2), X(-1.0, 1.0), B(30, 400);
+  int safe = 0, unsafe = 0, solved = 0;
+  for (int t = 0; t < 300; ++t) {
+    PlannerSettings<S> s;
+    s.sqp.time_budget_us = static_cast<std::uint64_t>(B(rng));
+    REQUIRE(planner->setup(s) == Status::solved);
+    const Eigen::Matrix<S, 2, 1> s0(S(Y(rng)), S(X(rng))), goal(S(Y(rng)), S(X(rng)));
+    Plan<S, 4> p;
+    TickClock clock{0, 7};
+    const Status st = planner->plan(s0, goal, p, clock);
+    solved += st == Status::solved;
+    if (st != Status::time_limit) continue;
+    INFO("task " << t << " budget " << s.sqp.time_budget_us);
+    typename Mlp<S, models::FailureMarginModel>::Input in;
+    typename Mlp<S, models::FailureMarginModel>::Output m;
+    in << s0(0), s0(1), p.actions(0, 0), p.actions(1, 0);
+    REQUIRE(M.evaluate(in, m) == Status::solved);
+    const bool in_box = HopperBox<S>::contains_action(p.actions(0, 0), p.actions(1, 0));
+    CHECK(p.first_action_safe == (in_box && m(0) >= s.epsilon));
+    if (p.first_action_safe) ++safe;
+    else ++unsafe;
+  }
+  CHECK(safe > 0);    // both kinds occur: the check above is not vacuous
+  CHECK(unsafe > 0);
+  CHECK(solved > 0);
+}
+
+TEST_CASE("one slow evaluation does not keep a budgeted planner from solving", "[planner][deadline]") {
+  // The planner does not start a solve whose first evaluation of the derivatives would not
+  // fit, judged by the last one measured; a refusal halves that measurement.
+  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
+  PlannerSettings<double> s;
+  s.sqp.time_budget_us = 300;
+  REQUIRE(planner->setup(s) == Status::solved);
+  Plan<double, 4> p;
+  TickClock slow{0, 500};  // a preempted first solve: its evaluation measures 500 us
+  CHECK(planner->plan({1.05, 0.3}, {1.08, 0.6}, p, slow) == Status::time_limit);
+  int refused = 0;
+  for (; refused < 5; ++refused) {
+    TickClock fast{0, 7};
+    static_cast<void>(planner->plan({1.05, 0.3}, {1.08, 0.6}, p, fast));  // judged by p below
+    if (p.iterations > 0 || p.status == Status::solved) break;
+  }
+  CHECK(refused <= 1);  // 500 -> 250 us: the second fast solve runs
 }
 
 TEST_CASE("the cold-start guess is a heuristic inside the box, not a solution", "[planner]") {

@@ -46,6 +46,9 @@ struct HopperBox {
   static bool contains_state(Scalar y, Scalar xd) noexcept {
     return y >= y_min && y <= y_max && xd >= xd_min && xd <= xd_max;
   }
+  static bool contains_action(Scalar alpha, Scalar dL) noexcept {
+    return alpha >= alpha_min && alpha <= alpha_max && dL >= dL_min && dL <= dL_max;
+  }
 };
 
 enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
@@ -126,6 +129,10 @@ struct Plan {
   Scalar objective = Scalar(0);
   int iterations = 0;        // SQP iterations, all attempts (a replan's cold fallback included)
   std::uint64_t solve_us = 0;
+  // The first action is inside the action box and its learned margin M(s_0, a_0) is finite and
+  // >= epsilon. Set for every status: with time_limit the plan is the last accepted iterate
+  // (an anytime result), and this says whether its first action may be used.
+  bool first_action_safe = false;
 };
 
 // The NLP in the SQP's problem concept (fmp/sqp/types.hpp).
@@ -563,9 +570,12 @@ class FootstepPlanner {
     if (first.time_budget_us > 0) {
       const std::uint64_t spent = clock.now_us() - t0;
       // A solve begins with an evaluation of the derivatives, which no check can cut short:
-      // not started when the last one measured would not fit.
-      if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent)
+      // not started when the last one measured would not fit. Each refusal halves that
+      // measurement, so one inflated by a preemption or a cold cache cannot refuse forever.
+      if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent) {
+        evaluation_us_ /= 2;
         return out_of_time(start, out, clock, t0);
+      }
       first.time_budget_us -= spent;
     }
     Status st = Solver::solve(nlp_, first, start, workspace_, result_, clock);
@@ -732,6 +742,8 @@ class FootstepPlanner {
     }
     out.states.col(N) = nlp_.state(r.x, N);
     if (!ok) out.min_margin = nan;
+    out.first_action_safe = std::isfinite(out.margins(0)) && out.margins(0) >= nlp_.epsilon &&
+                            Box::contains_action(out.actions(0, 0), out.actions(1, 0));
     return ok;
   }
 

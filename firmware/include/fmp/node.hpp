@@ -24,6 +24,10 @@
 //   `solved`. Receding horizon: `replan` (warm start shifted by one step) when the previous
 //   apex (ApexSeq - 1) was answered by a plan for the same goal; cold `plan` otherwise (goal
 //   changed, a fallback or a gap in between, a reset after a fall).
+// - Anytime: when the solve budget cuts the planner short (time_limit) and the first action of
+//   its last iterate is safe (in the action box, M(s, a_0) >= epsilon: Plan::first_action_safe)
+//   and its predicted next apex P(s, a_0) stays in the state box, that action is the answer:
+//   Fallback = 0, Source = plan, PlannerStatus Status = time_limit. The next apex plans cold.
 // - Otherwise a FALLBACK (Fallback = 1), chosen for the measured state s:
 //     1. previous_plan: the next action of the last valid plan (a_{k} for the apex k steps
 //        after the one it was planned for, k < N), if its learned margin M(s, a) >= epsilon
@@ -154,6 +158,7 @@ struct NodeCounters {
   std::uint32_t answered = 0;       // PlannedAction frames queued
   std::uint32_t plans = 0;          // answers from a fresh plan
   std::uint32_t cold_starts = 0, warm_starts = 0;
+  std::uint32_t anytime = 0;        // of the plans: first actions of solves cut short (time_limit)
   std::uint32_t fallback_source[4] = {0, 0, 0, 0};  // by can::ActionSource (index 0 unused)
   std::uint32_t fallback_reason[kFallbackReasonCount] = {0, 0, 0, 0, 0, 0, 0};
   std::uint32_t planner_status[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // by Status, when it ran
@@ -479,8 +484,27 @@ class PlannerNode {
     ++(warm ? counters_.warm_starts : counters_.cold_starts);
     ++counters_.planner_status[static_cast<unsigned>(st) < 9 ? static_cast<unsigned>(st) : 8];
     if (scratch_.solve_us > counters_.solve_us_max) counters_.solve_us_max = scratch_.solve_us;
-    if (st != Status::solved) {
+    const bool anytime = st == Status::time_limit && scratch_.first_action_safe &&
+                         next_state_in_box(s, scratch_.actions.col(0));
+    if (st != Status::solved && !anytime) {
       answer_fallback(m.apex_seq, s, FallbackReason::planner_failed, st, true, &scratch_);
+      return;
+    }
+    if (anytime) {
+      // The rest of a plan cut short is no plan: not kept for previous_plan, no warm start.
+      Decision d;
+      d.apex_seq = m.apex_seq;
+      d.state = s;
+      d.action = scratch_.actions.col(0);
+      d.margin = scratch_.margins(0);
+      d.source = can::ActionSource::plan;
+      d.status = st;
+      d.planner_ran = true;
+      d.warm = warm;
+      ++counters_.plans;
+      ++counters_.anytime;
+      last_plan_ok_ = false;
+      emit(d, scratch_.margins(0), scratch_.iterations, scratch_.solve_us);
       return;
     }
     plan_ = scratch_;
