@@ -6,7 +6,7 @@ set -euo pipefail
 
 core=(build-essential cmake ninja-build pkg-config libeigen3-dev catch2 libnanoflann-dev
       nlohmann-json3-dev libbenchmark-dev gnuplot-nox python3-numpy coinor-libipopt-dev
-      python3-dev pybind11-dev doxygen clang-14 libfuzzer-14-dev)
+      python3-dev pybind11-dev doxygen clang-14 libclang-rt-14-dev libfuzzer-14-dev)
 cross=(g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libnewlib-arm-none-eabi
        libstdc++-arm-none-eabi-newlib qemu-system-arm)
 hil=(user-mode-linux can-utils busybox-static)

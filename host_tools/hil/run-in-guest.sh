@@ -4,7 +4,7 @@
 #   host_tools/hil/run-in-guest.sh [options] [--] COMMAND [ARGS...]
 #
 # If the host can have vcan0 (it exists, or `ip link add dev vcan0 type vcan` works), COMMAND
-# runs directly on the host. Otherwise a user-mode-linux guest (Debian's user-mode-linux
+# runs directly on the host, one run at a time (a lock file in FMP_HIL_WORKDIR). Otherwise a user-mode-linux guest (Debian's user-mode-linux
 # package) boots as an ordinary process: its root is the host's / through hostfs, read-only,
 # so every host binary and library (and the build tree) is visible at the same path; it loads
 # can, can-raw, can-dev and vcan, brings up vcan0 (txqueuelen 10000), runs COMMAND in the same
@@ -72,6 +72,9 @@ host_vcan() {
 }
 if [ "$mode" != guest ] && host_vcan; then
   echo "$me: host kernel has vcan0; running on the host" >&2
+  # Runs on the host share its one vcan0, so they take turns; guests each have their own.
+  exec 9> "${FMP_HIL_WORKDIR:-/var/tmp}/fmp-hil-host-vcan0.lock" || die "cannot open the host vcan0 lock file"
+  flock -w "$timeout_s" 9 || { echo "$me: vcan0 still in use by another host run after $timeout_s s" >&2; exit 124; }
   timeout --kill-after=5 "$timeout_s" "$@"
   rc=$?
   [ $rc -eq 124 ] && echo "$me: command timed out after $timeout_s s" >&2

@@ -28,6 +28,6 @@ endif()
 find_program(FMP_BASH bash REQUIRED)
 add_test(NAME fuzz_smoke COMMAND ${FMP_BASH} scripts/fuzz.sh 3
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-# The first run compiles the harnesses (about two minutes on 2 cores); RUN_SERIAL keeps that
-# build from competing with the other tests.
-set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL ON)
+# The first run compiles the harnesses with two jobs: PROCESSORS 2 gives it both slots of a
+# `ctest -j2`, and COST starts it first instead of last.
+set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 900 PROCESSORS 2 COST 60)

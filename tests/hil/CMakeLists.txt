@@ -16,14 +16,16 @@ set(hil_out ${CMAKE_CURRENT_BINARY_DIR}/out)
 add_test(NAME hil_can_two_process
   COMMAND ${FMP_HIL_RUN} --timeout 600 --rw ${hil_out} --
           /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/hil_can_test.sh $<TARGET_FILE:hil_can_peer> ${hil_out})
+# Not RUN_SERIAL: each guest has its own kernel and vcan0, every outcome is lockstep, and a
+# run on the host's vcan0 waits for the others (run-in-guest.sh). COST starts the long ones first.
 set_tests_properties(hil_can_two_process PROPERTIES
-  LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 COST 15)
 
 # The guest script on its own: boots, brings up vcan0, passes back output and exit status.
 add_test(NAME hil_guest_exit_status
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/guest_selftest.sh ${FMP_HIL_RUN})
 set_tests_properties(hil_guest_exit_status PROPERTIES
-  LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  LABELS hil TIMEOUT 300 SKIP_RETURN_CODE 77 COST 4)
 
 # ---- closed loop: the firmware planner node (planner_node) against the aSLIP plant
 # (hil_plant), two processes on vcan0 in the guest; candump log decoded with the protocol
@@ -104,7 +106,8 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
             -- --steps 600 --seed 6 --goal-every 20 --clock-step 150:10000,350:-20000)
   set_tests_properties(hil_closed_loop_nomargin hil_faults hil_silence hil_node_restart hil_iface_down_up
                        hil_clock_step PROPERTIES
-    LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+    LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 COST 10)
+  set_tests_properties(hil_faults PROPERTIES COST 45)
   set_tests_properties(hil_closed_loop_margin PROPERTIES
-    LABELS hil TIMEOUT 960 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+    LABELS hil TIMEOUT 960 SKIP_RETURN_CODE 77 COST 45)
 endif()

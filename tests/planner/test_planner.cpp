@@ -261,7 +261,9 @@ TEST_CASE("the NLP's Hessian is the Lagrangian's, projected only where it is not
   lE_sparse(5) = lE_dense(5);               // step 2: one of its two rows
   lI_sparse(1) = lI_dense(1);               // margin rows 0 and 2 inactive
   const std::pair<MultE, MultI> patterns[] = {{lE_dense, lI_dense}, {lE_sparse, lI_sparse}, {MultE::Zero(), MultI::Zero()}};
-  for (const auto& [lE, lI] : patterns) {
+  for (const auto& pattern : patterns) {
+    const MultE& lE = pattern.first;  // named references: a lambda may not capture a structured binding in C++17
+    const MultI& lI = pattern.second;
     // grad L = grad f - JE' lE - JI' lI, differenced centrally in the scaled variables.
     auto grad_l = [&](const Nlp::Vec& v) {
       NlpEvaluation<double, Nlp::NX, Nlp::NE, Nlp::NI> e;

@@ -1,9 +1,6 @@
-// Part 1 of the Hock-Schittkowski set (hs::ListA): see hs_runner.hpp.
+// Part 1 of the Hock-Schittkowski set: the problems whose shape hs::part_of puts here.
 #include "hs_runner.hpp"
 
 namespace hs {
-Tally run_part1(bool single, fmp::SqpHessian mode, double tol) {
-  return single ? run_list<float>(static_cast<ListA*>(nullptr), mode, tol)
-                : run_list<double>(static_cast<ListA*>(nullptr), mode, tol);
-}
+Tally run_part1(bool single, fmp::SqpHessian mode, double tol) { return run_part<1>(single, mode, tol); }
 }  // namespace hs

@@ -84,6 +84,41 @@ struct Nlp {
   }
 };
 
+// A problem seen only through its shape (S, n, me, mi): the solver is instantiated once per
+// shape rather than once per problem, and those instantiations are most of the set's build time.
+template <typename S, int N, int ME, int MI>
+struct ShapeNlp {
+  using Scalar = S;
+  static constexpr int NX = N, NE = ME, NI = MI;
+  using Vec = Eigen::Matrix<S, NX, 1>;
+  using Eval = fmp::NlpEvaluation<S, NX, NE, NI>;
+  using MultE = Eigen::Matrix<S, NE, 1>;
+  using MultI = Eigen::Matrix<S, NI, 1>;
+  using Hess = Eigen::Matrix<S, NX, NX>;
+
+  void (*bounds_fn)(Vec&, Vec&) = nullptr;
+  bool (*evaluate_fn)(const Vec&, Eval&) = nullptr;
+  bool (*hessian_fn)(const Vec&, const MultE&, const MultI&, Hess&) = nullptr;
+
+  void bounds(Vec& xl, Vec& xu) const { bounds_fn(xl, xu); }
+  bool evaluate(const Vec& x, Eval& e) const { return evaluate_fn(x, e); }
+  bool hessian(const Vec& x, const MultE& lE, const MultI& lI, Hess& H) const { return hessian_fn(x, lE, lI, H); }
+
+  template <class Def>
+  static ShapeNlp of() {
+    static_assert(Def::n == N && Def::me == ME && Def::mi == MI, "the problem has another shape");
+    ShapeNlp p;
+    p.bounds_fn = [](Vec& xl, Vec& xu) { Nlp<S, Def>{}.bounds(xl, xu); };
+    p.evaluate_fn = [](const Vec& x, Eval& e) { return Nlp<S, Def>{}.evaluate(x, e); };
+    p.hessian_fn = [](const Vec& x, const MultE& lE, const MultI& lI, Hess& H) {
+      return Nlp<S, Def>{}.hessian(x, lE, lI, H);
+    };
+    return p;
+  }
+};
+template <typename S, class Def>
+using ShapeOf = ShapeNlp<S, Def::n, Def::me, Def::mi>;
+
 // SQP with BFGS only: the same problem without hessian().
 template <typename S, class Def>
 struct NlpBfgs {

@@ -1,11 +1,13 @@
 // The Hock-Schittkowski runner: solves each problem of a list from its standard start with
-// default settings and checks a `solved` point independently of the solver. The list is split
-// into parts (hs_part*.cpp), one translation unit each, so the build's memory and time per unit
-// stay bounded and the parts compile in parallel; test_sqp_hs.cpp adds the parts up.
+// default settings and checks a `solved` point independently of the solver. Each problem is
+// solved through its shape (hs::ShapeNlp), and the set is split by shape into parts
+// (hs_part*.cpp, one translation unit each), so every solver instantiation is compiled once
+// and the parts compile in parallel; test_sqp_hs.cpp adds the parts up.
 #pragma once
 #include <Eigen/SVD>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <string>
 #include <tuple>
 
@@ -98,32 +100,38 @@ Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol) {
   return o;
 }
 
+using Names = std::set<std::string>;
+
+// "HS1 HS16 HS3": the names in lexicographic order, space-separated.
+inline std::string joined(const Names& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : " ") + n;
+  return out;
+}
+
 struct Tally {
   int problems = 0, at_optimum = 0, wrong_solved = 0;
-  std::string misses;  // names of the problems not at their optimum, space-separated
-  std::string not_second_order;  // names of the solved points that fail the second-order check
+  Names misses;            // the problems not at their optimum
+  Names not_second_order;  // the solved points that fail the second-order check
   Tally& operator+=(const Tally& o) {
     problems += o.problems;
     at_optimum += o.at_optimum;
     wrong_solved += o.wrong_solved;
-    if (!o.misses.empty()) misses += (misses.empty() ? "" : " ") + o.misses;
-    if (!o.not_second_order.empty())
-      not_second_order += (not_second_order.empty() ? "" : " ") + o.not_second_order;
+    misses.insert(o.misses.begin(), o.misses.end());
+    not_second_order.insert(o.not_second_order.begin(), o.not_second_order.end());
     return *this;
   }
 };
 
 template <typename S, class Def>
 void run_def(fmp::SqpHessian mode, double tol, Tally& t) {
-  // One problem type for both modes (BFGS never calls hessian()): half the solver
-  // instantiations, which dominate this file's build time.
-  const Outcome o = run_one<S, Def>(hs::Nlp<S, Def>{}, mode, tol);
+  // One problem type per shape for both modes (BFGS never calls hessian()).
+  const Outcome o = run_one<S, Def>(ShapeOf<S, Def>::template of<Def>(), mode, tol);
   ++t.problems;
   t.at_optimum += o.at_optimum;
   t.wrong_solved += o.solved && !o.second_order;
-  if (!o.at_optimum) t.misses += std::string(t.misses.empty() ? "" : " ") + Def::name;
-  if (o.solved && !o.second_order)
-    t.not_second_order += std::string(t.not_second_order.empty() ? "" : " ") + Def::name;
+  if (!o.at_optimum) t.misses.insert(Def::name);
+  if (o.solved && !o.second_order) t.not_second_order.insert(Def::name);
   const bool fail = !o.at_optimum || !o.second_order;
   if (fail || std::getenv("FMP_HS_VERBOSE"))
     std::printf("%-6s %-5s %-5s %-18s f %.10g (f* %.10g) viol %.2g its %d%s%s\n", Def::name,
@@ -139,7 +147,36 @@ Tally run_list(std::tuple<Defs...>*, fmp::SqpHessian mode, double tol) {
   return t;
 }
 
-// One part of hs::AllProblems, in its order; `single` selects float, else double.
+// The part of the set a shape's problems are compiled in: the largest shapes are spread by
+// hand (their solver instantiations take the longest), the rest by a hash of the shape.
+constexpr int kParts = 4;
+constexpr int part_of(int n, int me, int mi) {
+  struct Placed { int n, me, mi, part; };
+  constexpr Placed placed[] = {{15, 0, 29, 0}, {13, 0, 15, 1}, {10, 0, 8, 2}, {8, 0, 6, 3}, {10, 3, 0, 3},
+                               {7, 0, 4, 2},   {7, 4, 0, 3},   {5, 0, 6, 2},  {5, 3, 0, 1}, {5, 2, 0, 3}};
+  for (const Placed& p : placed)
+    if (p.n == n && p.me == me && p.mi == mi) return p.part;
+  return (3 * n + 5 * me + 7 * mi) % kParts;
+}
+
+template <typename S, int Part, class Def>
+void run_if_in_part(fmp::SqpHessian mode, double tol, Tally& t) {
+  if constexpr (part_of(Def::n, Def::me, Def::mi) == Part) run_def<S, Def>(mode, tol, t);
+}
+
+template <typename S, int Part, class... Defs>
+Tally run_part_of(std::tuple<Defs...>*, fmp::SqpHessian mode, double tol) {
+  Tally t;
+  (run_if_in_part<S, Part, Defs>(mode, tol, t), ...);
+  return t;
+}
+
+// The problems of hs::AllProblems in part K (part_of); `single` selects float, else double.
+template <int K>
+Tally run_part(bool single, fmp::SqpHessian mode, double tol) {
+  return single ? run_part_of<float, K>(static_cast<AllProblems*>(nullptr), mode, tol)
+                : run_part_of<double, K>(static_cast<AllProblems*>(nullptr), mode, tol);
+}
 Tally run_part0(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part1(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part2(bool single, fmp::SqpHessian mode, double tol);

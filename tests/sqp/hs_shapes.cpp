@@ -1,7 +1,7 @@
 // The sanitizer build's Hock-Schittkowski subset (FMP_HS_FULL_SET=OFF): one problem per shape
 // (bounds only; equality and inequality rows with bounds; inequalities only; the largest
 // problem, n = 15 with 29 rows), so every workspace layout runs under ASan + UBSan without the
-// 134 solver instantiations of the whole set. The whole set runs in the other builds.
+// 58 solver instantiations of the whole set. The whole set runs in the other builds.
 #include "hs_runner.hpp"
 
 namespace hs {

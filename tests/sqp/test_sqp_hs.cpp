@@ -64,22 +64,22 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::bfgs, 1e-6);
   CHECK(t.problems == int(std::tuple_size<hs::AllProblems>::value));  // the parts cover the set
-  CHECK(t.not_second_order == "");  // names them on failure
-  CHECK(t.misses == "HS16 HS116 HS46 HS106");
+  CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
+  CHECK(hs::joined(t.misses) == "HS106 HS116 HS16 HS46");
   CHECK(t.at_optimum == t.problems - 4);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::exact, 1e-6);
-  CHECK(t.not_second_order == "");  // names them on failure
-  CHECK(t.misses == "HS16 HS56 HS106");
+  CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
+  CHECK(hs::joined(t.misses) == "HS106 HS16 HS56");
   CHECK(t.at_optimum == t.problems - 3);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, float, both modes: >= 90 % at the optimum (1e-3)", "[sqp][hs][float]") {
   for (const auto mode : {fmp::SqpHessian::bfgs, fmp::SqpHessian::exact}) {
     const Tally t = run_all(true, mode, 1e-3);
-    CHECK(t.not_second_order == "");
+    CHECK(hs::joined(t.not_second_order) == "");
     CHECK(t.at_optimum >= (9 * t.problems + 9) / 10);
   }
 }
@@ -91,7 +91,7 @@ TEST_CASE("SQP Hock-Schittkowski, one problem per shape, both precisions and mod
       const Tally t = hs::run_shapes(single, mode, single ? 1e-3 : 1e-6);
       print_tally("shapes", single, mode, t);
       CHECK(t.problems == 4);
-      CHECK(t.misses == "");
+      CHECK(hs::joined(t.misses) == "");
       CHECK(t.wrong_solved == 0);
     }
 }
