@@ -1,4 +1,7 @@
 fmp_add_test(test_eval SOURCES test_eval.cpp LIBS fmp::eval LABELS eval)
+# The SQP iteration gate on the Table I tasks: numbers of the host Release build (label gate,
+# which the sanitizer preset leaves out).
+fmp_add_test(test_iteration_gate SOURCES test_iteration_gate.cpp LIBS fmp::eval LABELS eval gate)
 
 # The Hock-Schittkowski transcriptions of tests/sqp checked against Ipopt (when it is found).
 find_package(PkgConfig QUIET)
