@@ -5,6 +5,8 @@
 #   cortex_m7.selftest.icount   the same image under -icount: calibration + measurements
 #   cortex_m7.planner_image     the planner-only image (FootstepPlanner<float, 4>): its tasks
 #   cortex_m7.planner_image.icount   instructions per cold plan() / warm replan()
+#   cortex_m7.planner_image.icount_gate   those counts against planner_icount_baseline.txt
+#                               (FAILS when one grows by more than 2 %)
 #   cortex_m7.planner_image.size     size report; FAILS when flash > FMP_FLASH_BUDGET or
 #                               RAM (.data + .bss + stack high-water mark) > FMP_RAM_BUDGET
 #   cortex_m7.no_heap.*         the no-heap link check: clean code links, allocations don't
@@ -57,6 +59,22 @@ if(TARGET fmp_planner_image)
             -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.icount.log -DTIMEOUT=240 -P ${_run})
   set_tests_properties(cortex_m7.planner_image.icount PROPERTIES TIMEOUT 300
     LABELS "cross;qemu;icount;planner")
+  set_tests_properties(cortex_m7.planner_image.icount PROPERTIES FIXTURES_SETUP fmp_m7_icount_log)
+  # The instruction-count gate: no count of the icount run may grow by more than 2 % over the
+  # committed baseline (deterministic under -icount); a second run shows the gate failing
+  # (exit 1) against the baseline scaled by 0.97.
+  find_program(FMP_PYTHON3 python3)
+  if(FMP_PYTHON3)
+    set(_gate ${FMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/icount_gate.py
+              ${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.icount.log
+              ${CMAKE_CURRENT_SOURCE_DIR}/planner_icount_baseline.txt)
+    add_test(NAME cortex_m7.planner_image.icount_gate COMMAND ${_gate})
+    string(REPLACE ";" " " _gate_sh "${_gate}")
+    add_test(NAME cortex_m7.planner_image.icount_gate_rejects_growth
+      COMMAND /bin/sh -c "${_gate_sh} --scale-baseline 0.97; test $? -eq 1")
+    set_tests_properties(cortex_m7.planner_image.icount_gate cortex_m7.planner_image.icount_gate_rejects_growth
+      PROPERTIES FIXTURES_REQUIRED fmp_m7_icount_log LABELS "cross;icount;gate;planner")
+  endif()
   # The budgets of issue 7: flash <= 256 KiB, RAM (static + stack high-water mark) <= 64 KiB.
   add_test(NAME cortex_m7.planner_image.size
     COMMAND ${CMAKE_COMMAND} -DELF=${_img} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
