@@ -289,7 +289,8 @@ measure_m7() {
   { arm-none-eabi-g++ --version | head -1; } > "$WORK/m7/compiler.txt" 2>/dev/null || true
   [ -f "$b/CTestTestfile.cmake" ] || { echo "$b is not configured" > "$WORK/m7/failed.txt"; return 1; }
   local t
-  for t in cortex_m7.planner_image.icount cortex_m7.selftest.icount cortex_m7.planner_image.size; do
+  for t in cortex_m7.planner_image.icount cortex_m7.selftest.icount cortex_m7.planner_image.size \
+           cortex_m7.planner_image.deadline; do
     run_ctest m7 "$b" "$t" "$root/$b/tests/cross" "$WORK/m7" "$WORK/m7/$t.txt"
   done
 }
@@ -870,7 +871,8 @@ def sec_m7(d):
          "`cortex_m7.planner_image.icount`, `cortex_m7.selftest.icount` and `cortex_m7.planner_image.size` "
          "(`tests/cross/cortex_m_tests.cmake`), their logs written here.\n"]
     failed = []
-    for t in ("cortex_m7.planner_image.icount", "cortex_m7.selftest.icount", "cortex_m7.planner_image.size"):
+    for t in ("cortex_m7.planner_image.icount", "cortex_m7.selftest.icount", "cortex_m7.planner_image.size",
+              "cortex_m7.planner_image.deadline"):
         rc = read(os.path.join(d, t + ".txt.rc"), "?").strip()
         if rc != "0":
             failed.append("%s (exit %s)" % (t, rc))
@@ -900,6 +902,21 @@ def sec_m7(d):
         o.append("- Seeded random tasks, %s: %s solves, median %s, p90 %s, max %s; %s of %s within 3 M." %
                  (m.group(1), m.group(2), M(int(m.group(3))), M(int(m.group(4))), M(int(m.group(5))), m.group(7),
                   m.group(8)))
+    dl = read(os.path.join(d, "fmp_planner_image.deadline.log"), "") or read(
+        os.path.join(d, "cortex_m7.planner_image.deadline.txt"), "")
+    rows = re.findall(r"budget (\d+) instructions: (\d+) cold plans, (\d+) solved, (\d+) cut short \(time_limit\), "
+                      r"(\d+) of them with a safe first action\s+mean (\d+), worst overshoot (\d+) \(task \d+\); "
+                      r"target 10 % \+ 50000 = (\d+): (\w+)", dl)
+    if rows:
+        o += ["", "Deadlines on the instruction clock (`cortex_m7.planner_image.deadline`): cold plans of %s seeded "
+              "random tasks per budget, the budget in instructions (`fmp::cortex_m::InstructionClock`); the "
+              "overshoot is what a plan spends beyond its budget, entry to return.\n" % rows[0][1],
+              "| budget | solved | cut short (safe first action) | mean | worst overshoot | target 10 % + 50 k |",
+              "|---|---|---|---|---|---|"]
+        for b, n, sv, cut, safe, mean, worst, target, verdict in rows:
+            o.append("| %s | %s | %s (%s) | %s | %s | %s: %s |" % (M(int(b)), sv, cut, safe, M(int(mean)),
+                                                                  format(int(worst), ","), format(int(target), ","),
+                                                                  verdict.lower()))
     st = re.search(r"stack: high-water (\d+)", log)
     self = read(os.path.join(d, "fmp_selftest.icount.log"), "") or read(
         os.path.join(d, "cortex_m7.selftest.icount.txt"), "")

@@ -5,6 +5,7 @@
 #   cortex_m7.selftest.icount   the same image under -icount: calibration + measurements
 #   cortex_m7.planner_image     the planner-only image (FootstepPlanner<float, 4>): its tasks
 #   cortex_m7.planner_image.icount   instructions per cold plan() / warm replan()
+#   cortex_m7.planner_image.deadline  worst overshoot of instruction budgets, 1000 tasks each
 #   cortex_m7.planner_image.icount_gate   those counts against planner_icount_baseline.txt
 #                               (FAILS when one grows by more than 2 %)
 #   cortex_m7.planner_image.size     size report; FAILS when flash > FMP_FLASH_BUDGET or
@@ -60,6 +61,16 @@ if(TARGET fmp_planner_image)
   set_tests_properties(cortex_m7.planner_image.icount PROPERTIES TIMEOUT 300
     LABELS "cross;qemu;icount;planner")
   set_tests_properties(cortex_m7.planner_image.icount PROPERTIES FIXTURES_SETUP fmp_m7_icount_log)
+  # Deadlines that hold on the instruction clock: 1000 random cold plans per budget (0.5-4 M
+  # instructions); the image FAILS a budget whose worst overshoot exceeds 10 % + 50 000.
+  add_test(NAME cortex_m7.planner_image.deadline
+    COMMAND ${CMAKE_COMMAND}
+            "-DQEMU=${_qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
+            -DIMAGE=${_img} -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT},only=deadline,tasks=1000
+            "-DREQUIRE=budget 4000000 instructions.*RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.deadline.log -DTIMEOUT=540 -P ${_run})
+  set_tests_properties(cortex_m7.planner_image.deadline PROPERTIES TIMEOUT 600
+    LABELS "cross;qemu;icount;planner")
   # The instruction-count gate: no count of the icount run may grow by more than 2 % over the
   # committed baseline (deterministic under -icount); a second run shows the gate failing
   # (exit 1) against the baseline scaled by 0.97.

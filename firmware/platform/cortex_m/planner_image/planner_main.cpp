@@ -11,7 +11,7 @@
 // into the high-water mark.
 //
 // Same command line as the self-test image (selftest/runner.cpp): icount=S, only=, skip=,
-// nochecks.
+// nochecks, tasks=K (the deadline sweep's task count).
 #include "fmp/cortex_m/text.hpp"
 #include "planner_checks.hpp"
 #include "runner.hpp"
@@ -42,8 +42,12 @@ void measure_n4_float(Meter& m) {
 constexpr Check kChecks[] = {
     {"planner.n4.float", check_n4_float},
 };
+// Deadlines: 64 tasks per budget by default, tasks=K on the command line for more.
+void measure_n4_float_deadline(Meter& m) { measure_planner_deadline(m, planner, m.tasks_or(64)); }
+
 constexpr Measurement kMeasurements[] = {
     {"planner.n4.float", measure_n4_float},
+    {"deadline.n4.float", measure_n4_float_deadline},
 };
 
 }  // namespace

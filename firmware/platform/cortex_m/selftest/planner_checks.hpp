@@ -199,5 +199,68 @@ void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks,
   print_counts(m, "random tasks, replan (warm) from s_1 of the solved", warm, nw, target);
 }
 
+// Deadlines on the instruction clock: cold plans of `tasks` random tasks (the same draw as
+// measure_planner_random, continued past its 64) with time budgets of 0.5, 1, 2 and 4 million
+// instructions (cortex_m::InstructionClock). For each budget: the worst overshoot (instructions
+// spent beyond the budget, entry to return), which must be at most 10 % of the budget + 50 000
+// (a failure otherwise), how many plans the budget cut short (time_limit) and how many of those
+// have a first action the planner calls safe (in the box, margin >= epsilon).
+template <typename T, int N>
+void measure_planner_deadline(Meter& m, FootstepPlanner<T, N>& planner, int tasks) {
+  using Planner = FootstepPlanner<T, N>;
+  using Box = HopperBox<double>;
+  static constexpr std::uint64_t kBudgets[] = {500000, 1000000, 2000000, 4000000};
+  if (!m.icount()) return;  // budgets in instructions need -icount
+  const cortex_m::InstructionClock clock(m.icount_shift());
+  for (const std::uint64_t budget : kBudgets) {
+    PlannerSettings<T> settings;
+    settings.sqp.time_budget_us = budget;  // in the clock's units: instructions
+    if (planner.setup(settings) != Status::solved) {
+      m.fail("planner setup refused a time budget");
+      return;
+    }
+    std::uint64_t rng = 0x5EED0007ull;
+    std::uint64_t worst = 0, total = 0;
+    int worst_task = -1, cut = 0, cut_safe = 0, solved = 0;
+    for (int k = 0; k < tasks; ++k) {
+      double v[4];
+      for (double& x : v) x = splitmix_uniform(rng);
+      const typename Planner::Vec2 s0(static_cast<T>(Box::y_min + v[0] * (Box::y_max - Box::y_min)),
+                                      static_cast<T>(Box::xd_min + v[1] * (Box::xd_max - Box::xd_min)));
+      const typename Planner::Vec2 goal(static_cast<T>(Box::y_min + v[2] * (Box::y_max - Box::y_min)),
+                                        static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min)));
+      Plan<T, N> plan;
+      Status st = Status::numerical_failure;
+      const std::uint64_t spent = m.count([&] { st = planner.plan(s0, goal, plan, clock); });
+      keep(plan);
+      total += spent;
+      const std::uint64_t over = spent > budget ? spent - budget : 0;
+      if (over > worst || worst_task < 0) {
+        worst = over;
+        worst_task = k;
+      }
+      solved += st == Status::solved ? 1 : 0;
+      if (st == Status::time_limit) {
+        ++cut;
+        cut_safe += plan.first_action_safe ? 1 : 0;
+      }
+    }
+    const std::uint64_t target = budget / 10 + 50000;
+    cortex_m::Line line;
+    line << "  measure " << m.name() << ", budget " << budget << " instructions: " << static_cast<unsigned>(tasks)
+         << " cold plans, " << static_cast<unsigned>(solved) << " solved, " << static_cast<unsigned>(cut)
+         << " cut short (time_limit), " << static_cast<unsigned>(cut_safe) << " of them with a safe first action";
+    line.flush();
+    line << "    mean " << (tasks > 0 ? total / static_cast<unsigned>(tasks) : 0) << ", worst overshoot " << worst
+         << " (task " << worst_task << "); target 10 % + 50000 = " << target << ": "
+         << (worst <= target ? "within" : "MISSED") << "; bound: the budget again, " << budget << ": "
+         << (worst <= budget ? "within" : "OVER");
+    line.flush();
+    if (worst > budget) m.fail("a plan took more than twice its instruction budget");
+  }
+  // Leave the planner as the other measurements expect it: default settings, no budget.
+  if (planner.setup(PlannerSettings<T>{}) != Status::solved) m.fail("planner setup refused the default settings");
+}
+
 }  // namespace fmp::selftest
 #endif

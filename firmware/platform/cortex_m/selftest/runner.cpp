@@ -9,6 +9,7 @@
 //   only=PREFIX    run only the checks whose name starts with PREFIX (e.g. only=planner)
 //   skip=PREFIX    skip the checks whose name starts with PREFIX
 //   nochecks       run no checks (with icount=S: calibration and measurements only)
+//   tasks=K        task count for the measurements that take one (e.g. the deadline sweep)
 #include "runner.hpp"
 
 #include <cstring>
@@ -141,6 +142,22 @@ int run_image(const char* banner, const Check* checks, std::size_t check_count,
     MeterConfig config;
     config.icount = true;
     config.icount_shift = shift;
+    char tasks[12] = {};
+    if (option_value(cmdline, "tasks=", tasks, sizeof tasks)) {
+      int k = 0;
+      bool digits = tasks[0] != '\0';
+      for (const char* c = tasks; *c != '\0'; ++c) {
+        if (*c < '0' || *c > '9' || k > 100000000) digits = false;
+        else k = 10 * k + (*c - '0');
+      }
+      if (!digits || k == 0) {
+        ++failures;
+        line << "FAIL options: tasks=" << tasks << " is not a positive integer";
+        line.flush();
+      } else {
+        config.tasks = k;
+      }
+    }
     failures += calibrate(config);
     ++count;
     for (std::size_t i = 0; i < measurement_count; ++i) {

@@ -89,6 +89,7 @@ struct MeterConfig {
   bool icount = false;          // run under -icount (instructions are meaningful)
   int icount_shift = 0;         // S in -icount shift=S
   std::uint32_t overhead = 0;   // ticks of an empty measure() (subtracted)
+  int tasks = 0;                // tasks=K on the command line: task count of measurements that take one (0: theirs)
 };
 
 class Meter {
@@ -135,6 +136,9 @@ class Meter {
     return config_.icount ? ticks_to_instructions(ticks, config_.icount_shift) : ticks;
   }
   bool icount() const noexcept { return config_.icount; }
+  int icount_shift() const noexcept { return config_.icount_shift; }
+  // tasks=K from the command line, else `fallback`.
+  int tasks_or(int fallback) const noexcept { return config_.tasks > 0 ? config_.tasks : fallback; }
   const char* name() const noexcept { return name_; }
   // A measurement that could not run (e.g. its setup was refused): a failure, with a line.
   void fail(const char* what) noexcept {

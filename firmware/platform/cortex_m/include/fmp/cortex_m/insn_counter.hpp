@@ -90,6 +90,8 @@ class CmsdkTimerCounter {
     regs().ctrl = 1u;
   }
 
+  static std::uint32_t value() noexcept { return regs().value; }
+
   template <typename F>
   static Span measure(F&& f) noexcept {
     regs().intstatus = 1u;  // clear "reached zero"
@@ -104,6 +106,31 @@ class CmsdkTimerCounter {
   static volatile CmsdkTimerRegs& regs() noexcept {
     return *reinterpret_cast<volatile CmsdkTimerRegs*>(0x40000000u);
   }
+};
+
+// TIMER0 as a clock for the firmware's time budgets (`std::uint64_t now_us() const`): under
+// `-icount shift=S` it returns instructions, so a budget given in its units is an instruction
+// budget. TIMER0 must run (CmsdkTimerCounter::enable()). Widened to 64 bits by polling, exact
+// while consecutive reads are less than one 2^32-tick period (about 2e10 instructions) apart.
+class InstructionClock {
+ public:
+  explicit InstructionClock(int icount_shift) noexcept : shift_(icount_shift) {}
+  std::uint64_t now_us() const noexcept {
+    const std::uint32_t v = CmsdkTimerCounter::value();
+    if (!started_) {
+      last_ = v;
+      started_ = true;
+    }
+    ticks_ += static_cast<std::uint32_t>(last_ - v);  // a down counter; unsigned across a wrap
+    last_ = v;
+    return (ticks_ * 40u) >> shift_;
+  }
+
+ private:
+  int shift_;
+  mutable std::uint32_t last_ = 0;
+  mutable std::uint64_t ticks_ = 0;
+  mutable bool started_ = false;
 };
 
 // The DWT cycle counter (real hardware); returns false if it does not count (QEMU).
