@@ -129,6 +129,102 @@ TEST_CASE("SQP iteration cap and time budget (fake clock)", "[sqp][limits]") {
   CHECK(Solver::solve(P{}, s, P::x0(), ws, r, clock) == fmp::Status::solved);
 }
 
+namespace {
+// A clock that only the problem's work advances.
+struct WorkClock {
+  const std::uint64_t* t;
+  std::uint64_t now_us() const { return *t; }
+};
+// Rosenbrock in 4 variables with sum(x) = 4 (optimum x = 1, f = 0), whose every evaluation is
+// 10 parts of one time unit each. It watches the deadline (as FootstepNlp does per network):
+// a part is not started once the deadline has passed, and the evaluation then fails as cut.
+struct PartedRosenbrock {
+  using Scalar = double;
+  static constexpr int NX = 4, NE = 1, NI = 0;
+  using Vec = Eigen::Matrix<double, 4, 1>;
+  std::uint64_t* time = nullptr;
+  bool watch = true;  // false: ignores the deadline (an evaluation then runs to its end)
+  mutable const fmp::Deadline* deadline = nullptr;
+  mutable bool cut = false;
+  mutable int watched = 0;  // solves that handed this problem their deadline
+  void watch_deadline(const fmp::Deadline* d) const {
+    deadline = watch ? d : nullptr;
+    watched += d != nullptr;
+  }
+  bool evaluation_cut() const { return cut; }
+  void bounds(Vec& l, Vec& u) const {
+    l.setConstant(-5);
+    u.setConstant(5);
+  }
+  static double f(const Vec& x) {
+    double v = 0;
+    for (int i = 0; i < 3; ++i) v += 10 * (x(i + 1) - x(i) * x(i)) * (x(i + 1) - x(i) * x(i)) + (1 - x(i)) * (1 - x(i));
+    return v;
+  }
+  bool evaluate(const Vec& x, fmp::NlpEvaluation<double, 4, 1, 0>& e) const {
+    cut = false;
+    for (int k = 0; k < 10; ++k) {
+      if (deadline != nullptr && deadline->passed()) {
+        cut = true;
+        return false;
+      }
+      ++*time;
+    }
+    e.f = f(x);
+    e.grad.setZero();
+    for (int i = 0; i < 3; ++i) {
+      const double r = x(i + 1) - x(i) * x(i);
+      e.grad(i) += -40 * x(i) * r - 2 * (1 - x(i));
+      e.grad(i + 1) += 20 * r;
+    }
+    e.cE(0) = x.sum() - 4;
+    e.JE.setOnes();
+    return true;
+  }
+};
+}  // namespace
+
+TEST_CASE("a problem that watches the deadline holds the budget to one part of an evaluation", "[sqp][limits]") {
+  using Solver = fmp::SqpSolver<PartedRosenbrock>;
+  static Solver::Workspace ws;
+  Solver::Result r;
+  std::uint64_t t = 0;
+  PartedRosenbrock prob;
+  prob.time = &t;
+  const WorkClock clock{&t};
+  const PartedRosenbrock::Vec x0(-1.2, 1, -1.2, 1);
+  fmp::SqpSettings<double> s;
+  REQUIRE(Solver::solve(prob, s, x0, ws, r, clock) == fmp::Status::solved);
+  const std::uint64_t full = t;  // the whole solve's work
+  REQUIRE(full > 100);
+  CHECK(prob.watched == 0);  // no budget, no deadline handed over
+  int cut_short = 0, overran_unwatched = 0;
+  for (std::uint64_t budget = 3; budget < full; budget += 7) {
+    s.time_budget_us = budget;
+    for (const bool watch : {true, false}) {
+      prob.watch = watch;
+      t = 0;
+      const fmp::Status st = Solver::solve(prob, s, x0, ws, r, clock);
+      INFO("budget " << budget << (watch ? ", watched" : ", not watched") << ": " << fmp::to_string(st) << " after "
+                     << t << " units, " << r.iterations << " iterations");
+      CHECK((st == fmp::Status::time_limit || st == fmp::Status::solved));
+      CHECK(prob.deadline == nullptr);  // taken back on return: it points at this solve's clock
+      if (watch) {
+        CHECK(t <= budget);  // the grain is one part, and a part never starts past the deadline
+        cut_short += st == fmp::Status::time_limit;
+        CHECK(r.x.allFinite());
+        // The result describes its own point: f is f(x), unless no point was evaluated at all.
+        if (std::isfinite(r.f)) CHECK(r.f == Approx(PartedRosenbrock::f(r.x)).margin(1e-12));
+        else CHECK(r.iterations == 0);
+      } else {
+        overran_unwatched += t > budget;
+      }
+    }
+  }
+  CHECK(cut_short > 5);
+  CHECK(overran_unwatched > 5);  // the same budgets, with evaluations that cannot be cut
+}
+
 TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
   using P = hs::Nlp<double, hs::HS71>;
   using Solver = fmp::SqpSolver<P>;

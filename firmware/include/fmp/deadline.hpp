@@ -28,8 +28,8 @@ struct Deadline {
   bool passed() const noexcept { return read != nullptr && read(clock) >= at_us; }
 };
 
-// How often the QP's active-set loop and the planner's grid searches read the clock: every
-// this many iterations or evaluations (and once on entry).
-inline constexpr int kDeadlineCheckInterval = 8;
+// How often the QP's active-set loop reads the clock: every this many active-set changes (and
+// once on entry). The planner's searches and its NLP read it before every network evaluation.
+inline constexpr int kDeadlineCheckInterval = 2;
 
 }  // namespace fmp

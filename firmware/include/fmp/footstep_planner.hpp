@@ -232,11 +232,12 @@ struct FootstepNlp {
     return pass<Pass::jacobians>(x, e, nullptr, nullptr, nullptr);
   }
 
-  // What the last evaluation (any mode) computed per step besides the constraints: the
-  // apex advance dx_n = P_dx(s_n, a_n), the margin M(s_n, a_n) (when margin_on), at the
-  // unscaled x. The planner's result reads them at its solution instead of running the
-  // nets again (4 + 4 forward passes, ~3 % of a Cortex-M7 plan). Written by the const
-  // evaluations: a cache owned by this object, not shared state.
+  // What a complete pass with derivatives computed per step besides the constraints: the apex advance
+  // dx_n = P_dx(s_n, a_n), the margin M(s_n, a_n) (when margin_on), at the unscaled x. The
+  // planner's result reads them at its solution instead of running the nets again (4 + 4
+  // forward passes, ~3 % of a Cortex-M7 plan, and what a plan cut short by its deadline has
+  // no time for). Written by the const evaluations: a cache owned by this object, not shared
+  // state.
   struct StepOutputs {
     // NaN until a pass has evaluated every step (one can stop at a failed net): no plan
     // compares equal then.
@@ -244,7 +245,16 @@ struct FootstepNlp {
     Eigen::Matrix<S, 1, N> dx = Eigen::Matrix<S, 1, N>::Zero();
     Eigen::Matrix<S, 1, N> margin = Eigen::Matrix<S, 1, N>::Zero();
   };
-  const StepOutputs& last_outputs() const { return last_; }
+  // The outputs at x if the last complete pass with derivatives was at x, else nullptr. Only
+  // those passes are kept: an accepted iterate then keeps its outputs through the values-only
+  // line-search trials after it.
+  const StepOutputs* outputs_at(const Vec& x) const { return last_.x == x ? &last_ : nullptr; }
+
+  // The SQP's deadline for one solve (sqp_detail::watches_deadline): each pass checks it
+  // before every network evaluation and stops when it has passed, so the budget holds to one
+  // network evaluation rather than one pass over all of them.
+  void watch_deadline(const Deadline* d) const { deadline_ = d; }
+  bool evaluation_cut() const { return cut_; }
 
  private:
   enum class Pass { values, jacobians, hessian };
@@ -257,6 +267,14 @@ struct FootstepNlp {
   }
 
   mutable StepOutputs last_{};
+  mutable const Deadline* deadline_ = nullptr;
+  mutable bool cut_ = false;
+
+  bool past_deadline() const {
+    if (deadline_ == nullptr || !deadline_->passed()) return false;
+    cut_ = true;
+    return true;
+  }
 
   // One pass over the steps at the unscaled x: values always; unscaled Jacobians and
   // gradient unless mode is values; and for mode hessian, H in scaled variables.
@@ -264,7 +282,8 @@ struct FootstepNlp {
   bool pass(const Vec& x, Eval& e, const MultE* lambda_E, const MultI* lambda_I, Hess* H) const {
     constexpr bool derivatives = mode != Pass::values;
     constexpr bool curvature = mode == Pass::hessian;
-    last_.x.setConstant(std::numeric_limits<S>::quiet_NaN());
+    cut_ = false;
+    if (derivatives) last_.x.setConstant(std::numeric_limits<S>::quiet_NaN());  // valid once complete
     e.f = S(0);
     if (derivatives) {
       e.JE.setZero();
@@ -289,6 +308,7 @@ struct FootstepNlp {
       Status ps;
       if constexpr (curvature) wp << S(0), -(*lambda_E)(2 * n), -(*lambda_E)(2 * n + 1);
       const bool p_curvature = curvature && !wp.isZero(S(0));
+      if (past_deadline()) return false;
       // At n = 0, s_0 is data: only a_0 (the last two inputs) needs derivatives.
       if (p_curvature && n == 0) {
         ps = P.template evaluate_trailing<2>(in, p, Jp, wp, Hp);
@@ -300,7 +320,7 @@ struct FootstepNlp {
         ps = P.evaluate(in, p);
       }
       if (ps != Status::solved) return false;
-      last_.dx(n) = p(0);
+      if (derivatives) last_.dx(n) = p(0);
       // Dynamics rows 2n, 2n+1: (y', xd') - s_{n+1}.
       e.cE.template segment<2>(2 * n) = p.template tail<2>() - next;
       if (derivatives) {
@@ -315,6 +335,7 @@ struct FootstepNlp {
       if (margin_on) {
         Status ms;
         if constexpr (curvature) wm << -(*lambda_I)(n);
+        if (past_deadline()) return false;
         if (curvature && wm(0) != S(0)) {
           ms = n == 0 ? M.template evaluate_trailing<2>(in, m, Jm, wm, Hm) : M.evaluate(in, m, Jm, wm, Hm);
           W += Hm;
@@ -324,7 +345,7 @@ struct FootstepNlp {
           ms = M.evaluate(in, m);
         }
         if (ms != Status::solved) return false;
-        last_.margin(n) = m(0);
+        if (derivatives) last_.margin(n) = m(0);
         e.cI(n) = m(0) - epsilon;
         if (derivatives) {
           if (n > 0) e.JI.template block<1, 2>(n, state_index(n)) = Jm.template block<1, 2>(0, 0);
@@ -347,7 +368,7 @@ struct FootstepNlp {
       }
     }
     if constexpr (curvature) add_objective_curvature(r, *H);
-    last_.x = x;
+    if (derivatives) last_.x = x;
     if (!e.cE.allFinite() || !e.cI.allFinite() || !std::isfinite(e.f)) return false;
     return !curvature || H->allFinite();
   }
@@ -569,8 +590,8 @@ class FootstepPlanner {
     if (warm) first.max_iter = std::min(first.max_iter, settings_.replan_max_iter);
     if (first.time_budget_us > 0) {
       const std::uint64_t spent = clock.now_us() - t0;
-      // A solve begins with an evaluation of the derivatives, which no check can cut short:
-      // not started when the last one measured would not fit. Each refusal halves that
+      // A solve begins with an evaluation of the derivatives, whose work is lost if the
+      // deadline cuts it: not started when the last one measured would not fit. Each refusal halves that
       // measurement, so one inflated by a preemption or a cold cache cannot refuse forever.
       if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent) {
         evaluation_us_ /= 2;
@@ -627,7 +648,7 @@ class FootstepPlanner {
       }
     }
     // A plan whose nets cannot be evaluated at the solution is no plan.
-    if (!fill(result_, out) && st == Status::solved) st = Status::numerical_failure;
+    if (!fill(result_, out, st == Status::time_limit) && st == Status::solved) st = Status::numerical_failure;
     has_previous_ = st == Status::solved;
     out.status = st;
     out.solve_us = clock.now_us() - t0;
@@ -643,14 +664,12 @@ class FootstepPlanner {
   }
 
   // Largest first-step margin over the action box (grid 9 x 5, two 3 x 3 refinements: 61
-  // evaluations of M, forward only). Once the deadline has passed (checked every
-  // kDeadlineCheckInterval evaluations) the search stops evaluating and sets `late`: its
-  // result is then no verdict.
+  // evaluations of M, forward only). Once the deadline has passed (checked before every
+  // evaluation) the search stops evaluating and sets `late`: its result is then no verdict.
   Vec2 first_step_search(const Vec2& s0, Scalar& best, const Deadline& deadline, bool& late) const {
-    int evaluations = 0;
     late = false;
     auto margin = [&](const Vec2& s, const Vec2& a) {
-      if (late || (evaluations++ % kDeadlineCheckInterval == 0 && deadline.passed())) {
+      if (late || deadline.passed()) {  // one evaluation of M is the grain of this search
         late = true;
         return -std::numeric_limits<Scalar>::infinity();
       }
@@ -670,7 +689,7 @@ class FootstepPlanner {
     result_.status = Status::time_limit;
     result_.x = start.x;
     has_previous_ = false;
-    static_cast<void>(fill(result_, out));  // unsolved either way; NaN marks what failed
+    static_cast<void>(fill(result_, out, true));  // unsolved either way; NaN marks what was not evaluated
     out.status = Status::time_limit;
     out.solve_us = clock.now_us() - t0;
     return Status::time_limit;
@@ -702,8 +721,10 @@ class FootstepPlanner {
   }
 
   // The plan at res.x. Returns false if a net could not be evaluated at a step (its margin
-  // and apex positions are then NaN).
-  [[nodiscard]] bool fill(const typename Solver::Result& res, PlanType& out) const {
+  // and apex positions are then NaN). A plan cut short by its deadline (`cut_short`) whose
+  // nets' outputs are not cached runs only M at step 0, which first_action_safe needs: the
+  // later margins and the apex positions are then NaN, and the overrun stays one net.
+  [[nodiscard]] bool fill(const typename Solver::Result& res, PlanType& out, bool cut_short = false) const {
     struct Unscaled {
       typename Nlp::Vec x;
     } r{Nlp::from_scaled(res.x)};
@@ -716,9 +737,9 @@ class FootstepPlanner {
     typename Mlp<Scalar, PModel>::Input in;
     typename Mlp<Scalar, PModel>::Output p;
     typename Mlp<Scalar, MModel>::Output m;
-    // The nets' outputs at the solution usually come from the SQP's last evaluation.
-    const typename Nlp::StepOutputs& last = nlp_.last_outputs();
-    const bool cached = last.x == r.x;
+    // The nets' outputs at the solution usually come from one of the SQP's last evaluations.
+    const typename Nlp::StepOutputs* cache = nlp_.outputs_at(r.x);
+    const bool cached = cache != nullptr;
     for (int n = 0; n < N; ++n) {
       const Vec2 sn = nlp_.state(r.x, n);
       // The SQP keeps its scaled variables within [-1, 1]; mapped back, a bound can land an ulp
@@ -728,10 +749,11 @@ class FootstepPlanner {
       out.states.col(n) = sn;
       out.actions.col(n) << alpha, dL;
       in << sn(0), sn(1), alpha, dL;
-      if (cached) p(0) = last.dx(n);
-      else if (nlp_.P.evaluate(in, p) != Status::solved) p(0) = nan;
-      if (cached && nlp_.margin_on) m(0) = last.margin(n);
-      else if (nlp_.M.evaluate(in, m) != Status::solved) m(0) = nan;
+      const bool skip = cut_short && !cached;
+      if (cached) p(0) = cache->dx(n);
+      else if (skip || nlp_.P.evaluate(in, p) != Status::solved) p(0) = nan;
+      if (cached && nlp_.margin_on) m(0) = cache->margin(n);
+      else if ((skip && n > 0) || nlp_.M.evaluate(in, m) != Status::solved) m(0) = nan;
       ok = ok && std::isfinite(p(0)) && std::isfinite(m(0));
       out.margins(n) = m(0);
       if (m(0) < out.min_margin) out.min_margin = m(0);

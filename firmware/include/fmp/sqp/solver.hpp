@@ -98,6 +98,38 @@ struct has_fused<P, std::void_t<decltype(std::declval<const P&>().evaluate_with_
                         std::declval<Eigen::Matrix<typename P::Scalar, P::NX, P::NX>&>()))>>
     : std::true_type {};
 
+// Does Problem take the solve's deadline (watch_deadline(const Deadline*) const) and report
+// an evaluation it cut short when the deadline passed (bool evaluation_cut() const)? Such a
+// problem checks the deadline between the parts of one evaluation (e.g. per network), so the
+// budget holds at a finer grain than one evaluation; the solver ends with time_limit there.
+template <class P, class = void>
+struct watches_deadline : std::false_type {};
+template <class P>
+struct watches_deadline<P, std::void_t<decltype(std::declval<const P&>().watch_deadline(
+                               std::declval<const Deadline*>())),
+                           decltype(bool(std::declval<const P&>().evaluation_cut()))>> : std::true_type {};
+
+// Hands the deadline to such a problem for one solve and takes it back on every exit (the
+// deadline points at the caller's clock, which lives only as long as the solve).
+template <class P>
+struct DeadlineWatch {
+  const P& prob;
+  DeadlineWatch(const P& p, const Deadline& d) noexcept : prob(p) {
+    if constexpr (watches_deadline<P>::value) prob.watch_deadline(d.armed() ? &d : nullptr);
+    else static_cast<void>(d);
+  }
+  ~DeadlineWatch() {
+    if constexpr (watches_deadline<P>::value) prob.watch_deadline(nullptr);
+  }
+  DeadlineWatch(const DeadlineWatch&) = delete;
+  DeadlineWatch& operator=(const DeadlineWatch&) = delete;
+  // The last evaluation failed because the deadline passed during it.
+  bool cut() const noexcept {
+    if constexpr (watches_deadline<P>::value) return prob.evaluation_cut();
+    else return false;
+  }
+};
+
 // The QP subproblems as QpSolver problem sources (fmp/qp/problem.hpp), read in place.
 // Regular: min 1/2 d'Bd + grad'd  s.t.  J_E d = -c_E (rows l = u),  J_I d >= -c_I,
 // xl - x <= d <= xu - x.
@@ -185,9 +217,11 @@ class SqpSolver {
     const bool exact = set.hessian == SqpHessian::exact;
     if (exact && !sqp_detail::has_hessian<Problem>::value) return res.status = Status::bad_settings;
     const std::uint64_t t0 = clock.now_us();
-    // The budget is checked at the top of every iteration, inside every QP solve, and before
-    // every line-search trial after the first (docs/design-notes.md, "Deadlines").
+    // The budget is checked at the top of every iteration, inside every QP solve, before
+    // every line-search trial after the first, and inside evaluations by a problem that
+    // watches the deadline (docs/design-notes.md, "Deadlines").
     const Deadline deadline = set.time_budget_us > 0 ? Deadline::on(clock, t0 + set.time_budget_us) : Deadline{};
+    const sqp_detail::DeadlineWatch<Problem> watch(prob, deadline);
     prob.bounds(w.xl, w.xu);
     for (int i = 0; i < NX; ++i) {
       if (std::isnan(w.xl(i)) || std::isnan(w.xu(i)) || w.xl(i) > w.xu(i) ||
@@ -218,7 +252,15 @@ class SqpSolver {
     // Exact Hessian: the start's Hessian (for its multipliers, zero on a cold start) comes from
     // the same pass as the first evaluation when the problem can do both at once.
     bool hessian_ready = false;  // exact: w.B already is the Hessian at x, current multipliers
-    if (!full_evaluation(prob, w, exact, hessian_ready)) return finish(w, res, Status::numerical_failure, 0, 0);
+    if (!full_evaluation(prob, w, exact, hessian_ready)) {
+      if (!watch.cut()) return finish(w, res, Status::numerical_failure, 0, 0);
+      // Cut short before any point was evaluated: no objective or violation to report.
+      w.ev.f = std::numeric_limits<Scalar>::quiet_NaN();
+      w.ev.cE.setConstant(std::numeric_limits<Scalar>::quiet_NaN());
+      w.ev.cI.setConstant(std::numeric_limits<Scalar>::quiet_NaN());
+      w.B.setIdentity();
+      return finish(w, res, Status::time_limit, 0, 0);
+    }
     // The first iteration's cost, before one has been measured: at least this evaluation's.
     // (Clock readings are shared between the checks: a clock may count them as work.)
     std::uint64_t reading = set.time_budget_us > 0 ? clock.now_us() : 0;
@@ -244,8 +286,8 @@ class SqpSolver {
       res.elastic_iterations = elastic_its;
       res.penalty = nu;
       // The budget, before any work of this iteration: stop when it is spent, and do not start
-      // an evaluation of the derivatives (the largest unit no check can cut) that the last
-      // one's duration says would overrun it.
+      // an evaluation of the derivatives (the largest unit of work, lost if the deadline cuts
+      // it) that the last one's duration says would overrun it.
       const bool budgeted = set.time_budget_us > 0;
       std::uint64_t last_iteration_us = 0;
       if (budgeted) {
@@ -259,8 +301,12 @@ class SqpSolver {
       // After a values-only trial: the derivatives at the accepted x (with the Hessian for the
       // multipliers the next QP uses, in the same pass, when the problem can).
       if (!ev_full) {
-        if (!full_evaluation(prob, w, exact && !identity_step, hessian_ready))
-          return finish(w, res, Status::numerical_failure, it, elastic_its);
+        if (!full_evaluation(prob, w, exact && !identity_step, hessian_ready)) {
+          if (!watch.cut()) return finish(w, res, Status::numerical_failure, it, elastic_its);
+          w.ev = w.trial;  // the values at x, from the line search (the cut pass wrote part of w.ev)
+          w.B.setIdentity();
+          return finish(w, res, Status::time_limit, it, elastic_its);
+        }
         if (budgeted) {
           reading = clock.now_us();
           have_reading = true;
@@ -284,7 +330,9 @@ class SqpSolver {
           w.B.setIdentity();
           identity_step = false;
         } else if (!hessian_ready && !exact_hessian(prob, w)) {
-          return finish(w, res, Status::numerical_failure, it, elastic_its);
+          if (!watch.cut()) return finish(w, res, Status::numerical_failure, it, elastic_its);
+          w.B.setIdentity();
+          return finish(w, res, Status::time_limit, it, elastic_its);
         }
         hessian_ready = false;
       }
@@ -400,6 +448,10 @@ class SqpSolver {
           evaluated = evaluate_trial(prob, w.xt, w.trial);
           trial_full = false;
         }
+        if (!evaluated && watch.cut()) {
+          if (speculate) w.B.setIdentity();  // the cut pass wrote part of the trial's Hessian into B
+          return finish(w, res, Status::time_limit, it, elastic_its);
+        }
         if (evaluated) {
           const Scalar phi = wf * w.trial.f + wv * violation_l1(w.trial);
           if (phi <= phi0 + set.armijo * alpha * D) {
@@ -430,7 +482,8 @@ class SqpSolver {
       constexpr bool values_only = sqp_detail::has_values<Problem>::value;
       if (!exact) {
         if (values_only && !evaluate(prob, w.xt, w.trial))  // BFGS needs grad L at the trial now
-          return finish(w, res, Status::numerical_failure, it + 1, elastic_its);
+          return watch.cut() ? finish(w, res, Status::time_limit, it, elastic_its)
+                             : finish(w, res, Status::numerical_failure, it + 1, elastic_its);
         w.s = w.xt - w.x;
         w.gl = lagrangian_gradient(w.trial, w) - lagrangian_gradient(w.ev, w);
         w.y = w.gl;

@@ -253,10 +253,9 @@ void measure_planner_deadline(Meter& m, FootstepPlanner<T, N>& planner, int task
     line.flush();
     line << "    mean " << (tasks > 0 ? total / static_cast<unsigned>(tasks) : 0) << ", worst overshoot " << worst
          << " (task " << worst_task << "); target 10 % + 50000 = " << target << ": "
-         << (worst <= target ? "within" : "MISSED") << "; bound: the budget again, " << budget << ": "
-         << (worst <= budget ? "within" : "OVER");
+         << (worst <= target ? "within" : "MISSED");
     line.flush();
-    if (worst > budget) m.fail("a plan took more than twice its instruction budget");
+    if (worst > target) m.fail("a plan overran its instruction budget by more than 10 % + 50 000");
   }
   // Leave the planner as the other measurements expect it: default settings, no budget.
   if (planner.setup(PlannerSettings<T>{}) != Status::solved) m.fail("planner setup refused the default settings");
