@@ -139,6 +139,22 @@ inline double splitmix_uniform(std::uint64_t& state) {
   return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
 }
 
+// The random tasks' stream: every run, and every measurement, draws the same tasks.
+inline constexpr std::uint64_t kRandomTaskSeed = 0x5EED0007ull;
+
+// The next task of the stream: start and goal uniform in the state box.
+template <typename Vec2>
+void draw_random_task(std::uint64_t& rng, Vec2& s0, Vec2& goal) {
+  using Box = HopperBox<double>;
+  using T = typename Vec2::Scalar;
+  double v[4];
+  for (double& x : v) x = splitmix_uniform(rng);
+  s0 << static_cast<T>(Box::y_min + v[0] * (Box::y_max - Box::y_min)),
+      static_cast<T>(Box::xd_min + v[1] * (Box::xd_max - Box::xd_min));
+  goal << static_cast<T>(Box::y_min + v[2] * (Box::y_max - Box::y_min)),
+      static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min));
+}
+
 inline void sort_counts(std::uint64_t* v, int n) {  // insertion sort: n <= 64
   for (int i = 1; i < n; ++i)
     for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
@@ -165,7 +181,6 @@ inline void print_counts(Meter& m, const char* what, std::uint64_t* v, int n, st
 template <typename T, int N>
 void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks, std::uint64_t target) {
   using Planner = FootstepPlanner<T, N>;
-  using Box = HopperBox<double>;
   static std::uint64_t cold_solved[kMaxRandomTasks], cold_unsolved[kMaxRandomTasks], warm[kMaxRandomTasks];
   int ns = 0, nu = 0, nw = 0;
   PlannerSettings<T> settings;
@@ -173,14 +188,10 @@ void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks,
     m.fail("planner setup refused the default settings");
     return;
   }
-  std::uint64_t rng = 0x5EED0007ull;
+  std::uint64_t rng = kRandomTaskSeed;
   for (int k = 0; k < tasks && k < kMaxRandomTasks; ++k) {
-    double v[4];
-    for (double& x : v) x = splitmix_uniform(rng);
-    const typename Planner::Vec2 s0(static_cast<T>(Box::y_min + v[0] * (Box::y_max - Box::y_min)),
-                                    static_cast<T>(Box::xd_min + v[1] * (Box::xd_max - Box::xd_min)));
-    const typename Planner::Vec2 goal(static_cast<T>(Box::y_min + v[2] * (Box::y_max - Box::y_min)),
-                                      static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min)));
+    typename Planner::Vec2 s0, goal;
+    draw_random_task(rng, s0, goal);
     Plan<T, N> plan;
     Status st = Status::numerical_failure;
     const std::uint64_t cold = m.count([&] { st = planner.plan(s0, goal, plan); });
@@ -208,7 +219,6 @@ void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks,
 template <typename T, int N>
 void measure_planner_deadline(Meter& m, FootstepPlanner<T, N>& planner, int tasks) {
   using Planner = FootstepPlanner<T, N>;
-  using Box = HopperBox<double>;
   static constexpr std::uint64_t kBudgets[] = {500000, 1000000, 2000000, 4000000};
   if (!m.icount()) return;  // budgets in instructions need -icount
   const cortex_m::InstructionClock clock(m.icount_shift());
@@ -219,16 +229,12 @@ void measure_planner_deadline(Meter& m, FootstepPlanner<T, N>& planner, int task
       m.fail("planner setup refused a time budget");
       return;
     }
-    std::uint64_t rng = 0x5EED0007ull;
+    std::uint64_t rng = kRandomTaskSeed;
     std::uint64_t worst = 0, total = 0;
     int worst_task = -1, cut = 0, cut_safe = 0, solved = 0;
     for (int k = 0; k < tasks; ++k) {
-      double v[4];
-      for (double& x : v) x = splitmix_uniform(rng);
-      const typename Planner::Vec2 s0(static_cast<T>(Box::y_min + v[0] * (Box::y_max - Box::y_min)),
-                                      static_cast<T>(Box::xd_min + v[1] * (Box::xd_max - Box::xd_min)));
-      const typename Planner::Vec2 goal(static_cast<T>(Box::y_min + v[2] * (Box::y_max - Box::y_min)),
-                                        static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min)));
+      typename Planner::Vec2 s0, goal;
+      draw_random_task(rng, s0, goal);
       Plan<T, N> plan;
       Status st = Status::numerical_failure;
       const std::uint64_t spent = m.count([&] { st = planner.plan(s0, goal, plan, clock); });
