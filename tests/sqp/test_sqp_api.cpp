@@ -222,7 +222,19 @@ TEST_CASE("a problem that watches the deadline holds the budget to one part of a
     }
   }
   CHECK(cut_short > 5);
-  CHECK(overran_unwatched > 5);  // the same budgets, with evaluations that cannot be cut
+  // The same budgets with evaluations that cannot be cut: those that end inside an evaluation
+  // overrun it (budgets 3, 24, 31 and 38 of these); the others stop early by the look-ahead.
+  CHECK(overran_unwatched >= 4);
+  s.time_budget_us = 3;
+  prob.watch = false;
+  t = 0;
+  CHECK(Solver::solve(prob, s, x0, ws, r, clock) == fmp::Status::time_limit);
+  CHECK(t == 10);  // the whole first evaluation
+  prob.watch = true;
+  t = 0;
+  CHECK(Solver::solve(prob, s, x0, ws, r, clock) == fmp::Status::time_limit);
+  CHECK(t == 3);  // three of its parts
+  CHECK(std::isnan(r.f));  // no point was evaluated
 }
 
 TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
