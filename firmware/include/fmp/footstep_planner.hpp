@@ -232,12 +232,12 @@ struct FootstepNlp {
     return pass<Pass::jacobians>(x, e, nullptr, nullptr, nullptr);
   }
 
-  // What a complete pass with derivatives computed per step besides the constraints: the apex advance
-  // dx_n = P_dx(s_n, a_n), the margin M(s_n, a_n) (when margin_on), at the unscaled x. The
-  // planner's result reads them at its solution instead of running the nets again (4 + 4
-  // forward passes, ~3 % of a Cortex-M7 plan, and what a plan cut short by its deadline has
-  // no time for). Written by the const evaluations: a cache owned by this object, not shared
-  // state.
+  // What a complete pass with derivatives computed per step besides the constraints: the
+  // apex advance dx_n = P_dx(s_n, a_n), the margin M(s_n, a_n) (when margin_on), at the
+  // unscaled x. The planner's result reads them at its solution instead of running the nets
+  // again (4 + 4 forward passes, ~3 % of a Cortex-M7 plan, and what a plan cut short by its
+  // deadline has no time for). Written by the const evaluations: a cache owned by this
+  // object, not shared state.
   struct StepOutputs {
     // NaN until a pass has evaluated every step (one can stop at a failed net): no plan
     // compares equal then.
@@ -591,8 +591,9 @@ class FootstepPlanner {
     if (first.time_budget_us > 0) {
       const std::uint64_t spent = clock.now_us() - t0;
       // A solve begins with an evaluation of the derivatives, whose work is lost if the
-      // deadline cuts it: not started when the last one measured would not fit. Each refusal halves that
-      // measurement, so one inflated by a preemption or a cold cache cannot refuse forever.
+      // deadline cuts it: not started when the last one measured would not fit. Each refusal
+      // halves that measurement, so one inflated by a preemption or a cold cache cannot refuse
+      // forever.
       if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent) {
         evaluation_us_ /= 2;
         return out_of_time(start, out, clock, t0);
@@ -689,7 +690,7 @@ class FootstepPlanner {
     result_.status = Status::time_limit;
     result_.x = start.x;
     has_previous_ = false;
-    static_cast<void>(fill(result_, out, true));  // unsolved either way; NaN marks what was not evaluated
+    static_cast<void>(fill(result_, out, true));  // unsolved either way; NaN: not evaluated
     out.status = Status::time_limit;
     out.solve_us = clock.now_us() - t0;
     return Status::time_limit;
@@ -737,7 +738,7 @@ class FootstepPlanner {
     typename Mlp<Scalar, PModel>::Input in;
     typename Mlp<Scalar, PModel>::Output p;
     typename Mlp<Scalar, MModel>::Output m;
-    // The nets' outputs at the solution usually come from one of the SQP's last evaluations.
+    // The nets' outputs at the solution usually come from the SQP's last evaluation of it.
     const typename Nlp::StepOutputs* cache = nlp_.outputs_at(r.x);
     const bool cached = cache != nullptr;
     for (int n = 0; n < N; ++n) {
