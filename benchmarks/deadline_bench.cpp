@@ -16,7 +16,7 @@
 #include <random>
 #include <vector>
 
-#include "fmp/footstep_planner.hpp"
+#include "fmp/planner_instances.hpp"
 
 namespace {
 

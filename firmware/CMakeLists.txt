@@ -24,6 +24,11 @@ set_target_properties(fmp_firmware_strict PROPERTIES EXPORT_NAME firmware_strict
 target_link_libraries(fmp_firmware_strict INTERFACE fmp_firmware)
 target_compile_definitions(fmp_firmware_strict INTERFACE EIGEN_NO_MALLOC)
 
+# Compiled planners for the project's own host tools and tests (not installed, not bare metal).
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_subdirectory(instances)
+endif()
+
 # Platform code (Linux SocketCAN transport, Cortex-M startup) lives in platform/.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/platform/CMakeLists.txt)
   add_subdirectory(platform)

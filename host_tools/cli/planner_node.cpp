@@ -30,6 +30,7 @@
 #include "cli/args.hpp"
 #include "cli/tool.hpp"
 #include "fmp/node.hpp"
+#include "fmp/planner_instances.hpp"
 #include "fmp/platform/socketcan.hpp"
 
 using namespace fmp;

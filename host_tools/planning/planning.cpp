@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "common/csv.hpp"
+#include "fmp/planner_instances.hpp"
 
 namespace fmp::host {
 

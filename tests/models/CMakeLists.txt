@@ -1,1 +1,1 @@
-fmp_add_test(test_models SOURCES test_aggregation.cpp LIBS fmp::models LABELS models)
+fmp_add_test(test_models SOURCES test_aggregation.cpp LIBS fmp::models fmp::planner_instances LABELS models)

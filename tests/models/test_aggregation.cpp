@@ -8,7 +8,7 @@
 
 #include "export/exporter.hpp"
 #include "data/dataset.hpp"
-#include "fmp/footstep_planner.hpp"
+#include "fmp/planner_instances.hpp"
 #include "fmp/models/failure_margin.hpp"
 #include "fmp/models/return_map.hpp"
 #include "models/aggregation.hpp"

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fmp/node.hpp"
+#include "fmp/planner_instances.hpp"
 #include "sim/aslip.hpp"
 
 using namespace fmp;

@@ -9,7 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "fmp/footstep_planner.hpp"
+#include "fmp/planner_instances.hpp"
 #include "plan_checks.hpp"
 
 using namespace fmp;

@@ -19,7 +19,7 @@
 #include <limits>
 #include <memory>
 
-#include "fmp/footstep_planner.hpp"
+#include "fmp/planner_instances.hpp"
 #include "fmp/margin_search.hpp"
 #include "plan_checks.hpp"
 

@@ -444,14 +444,14 @@ class FootstepPlanner {
   // Cold start from the documented heuristic (initial_guess).
   template <class Clock = NullClock>
   Status plan(const Vec2& s0, const Vec2& goal, PlanType& out, const Clock& clock = Clock{}) {
-    return run(s0, goal, false, out, clock);
+    return run(s0, goal, false, out, ClockRef::to(clock));
   }
   // Receding horizon: warm start from the previous solution shifted by one step (its second
   // action becomes the first, and the last step is repeated); cold start if there is none, or if
   // the warm start does not solve (PlannerSettings::replan_max_iter).
   template <class Clock = NullClock>
   Status replan(const Vec2& s0, const Vec2& goal, PlanType& out, const Clock& clock = Clock{}) {
-    return run(s0, goal, has_previous_, out, clock);
+    return run(s0, goal, has_previous_, out, ClockRef::to(clock));
   }
 
   // The cold-start guess: states on the straight line from s_0 to the goal, and per step the
@@ -498,163 +498,12 @@ class FootstepPlanner {
  private:
   static Scalar clamp(Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
-  template <class Clock>
-  Status run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const Clock& clock) {
-    const std::uint64_t t0 = clock.now_us();
-    Status st = attempt(s0, goal, warm, out, clock, t0);
-    // A warm start that fails (an iteration cap of its own, or a verdict of infeasible) is
-    // no verdict on the task: the shifted plan can be a poor guess for it. Solve it cold, in
-    // what is left of the time budget.
-    if (warm && (st == Status::infeasible || st == Status::iteration_limit || st == Status::numerical_failure)) {
-      const int warm_iterations = out.iterations;
-      const std::uint64_t budget = settings_.sqp.time_budget_us;
-      if (budget == 0 || clock.now_us() - t0 < budget) {
-        st = attempt(s0, goal, false, out, clock, t0);
-        out.iterations += warm_iterations;
-      }
-    }
-    return st;
-  }
+  // The solve behind plan() and replan(), compiled once for every clock (defined below the
+  // class, so an explicit instantiation of the planner holds it).
+  Status run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const ClockRef& clock);
   // One solve from the warm (shifted) or cold guess; t0: when the plan() or replan() began
   // (the time budget counts from there).
-  template <class Clock>
-  Status attempt(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const Clock& clock, std::uint64_t t0) {
-    out = PlanType{};
-    out.states.col(0) = s0;
-    if (!ready_) return out.status = Status::bad_settings;
-    if (!s0.allFinite() || !goal.allFinite() || !Box::contains_state(s0(0), s0(1)) ||
-        !Box::contains_state(goal(0), goal(1))) {
-      out.states.col(0) = s0.allFinite() ? s0 : Vec2::Zero();
-      return out.status = Status::bad_input;
-    }
-    // Receding horizon shifts the previous solution by one step; re-solving the same task
-    // (s0 nearer the previous s_0 than the previous s_1) keeps it unshifted.
-    bool shift = true;
-    if (warm) {
-      const Vec2 r = Vec2(Box::y_max - Box::y_min, Box::xd_max - Box::xd_min);
-      const Vec2 prev_s1 = nlp_.state(Nlp::from_scaled(result_.x), 1);  // nlp_ still holds the previous task
-      shift = (s0 - prev_s1).cwiseQuotient(r).squaredNorm() < (s0 - nlp_.s0).cwiseQuotient(r).squaredNorm();
-    }
-    nlp_.s0 = s0;
-    nlp_.goal = goal;
-    typename Solver::Start start;
-    if (warm && !shift) {
-      start = Solver::Start::from(result_);  // the goal is data: nothing to move
-    } else if (warm) {
-      start = Solver::Start::from(result_);
-      // Shift by one step: (a_n, s_{n+1}) <- (a_{n+1}, s_{n+2}). The new last step repeats the
-      // previous one, (s_{N-1}, a_{N-1}) = the previous (s_{N-1}, a_{N-1}), which reached the
-      // goal: its dynamics row holds, and the gap is one step (previous s_{N-1} to the goal)
-      // in row N-2. Starting s_{N-1} at the goal instead (with the last action repeated from
-      // there) left a gap of P(goal, a_{N-1}) - goal, usually larger: on the warm replans
-      // from s_1 of the solved plans of 1000 random N = 4 tasks this repeat solved 571 of
-      // 571 in 1993 iterations (float; the goal start: 568 in 2643) and 568 of 568 in 3795
-      // (double; 566 in 4589).
-      const typename Nlp::Vec prev = Nlp::from_scaled(result_.x);
-      typename Nlp::Vec x = prev;
-      if constexpr (N > 1) {
-        for (int n = 0; n + 1 < N; ++n) {
-          x.template segment<2>(Nlp::action_index(n)) = prev.template segment<2>(Nlp::action_index(n + 1));
-          x.template segment<2>(Nlp::state_index(n + 1)) =
-              Vec2(prev.template segment<2>(Nlp::state_index(n + 2 < N ? n + 2 : N - 1)));
-        }
-      }
-      for (int n = 0; n + 1 < N; ++n) {
-        start.lambda_E.template segment<2>(2 * n) = result_.lambda_E.template segment<2>(2 * (n + 1));
-        start.lambda_I(n) = result_.lambda_I(n + 1);
-      }
-      start.x = Nlp::to_scaled(x);
-    } else {
-      start.x = Nlp::to_scaled(initial_guess(s0, goal));
-    }
-    // Pre-check: some a_0 must reach M >= epsilon - precheck_slack. The start's own a_0 is
-    // tried first: when it is a witness the grid search is not needed (most feasible tasks,
-    // and nearly every warm replan).
-    Vec2 a0 = Vec2::Zero();
-    bool have_a0 = false;
-    const std::uint64_t budget = settings_.sqp.time_budget_us;
-    const Deadline deadline = budget > 0 ? Deadline::on(clock, t0 + budget) : Deadline{};
-    if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
-      const Scalar threshold = nlp_.epsilon - settings_.precheck_slack;
-      const Vec2 guess_a0 = Nlp::from_scaled(start.x).template segment<2>(Nlp::action_index(0));
-      if (!(first_step_margin(s0, guess_a0) >= threshold)) {
-        Scalar best = Scalar(0);
-        bool late = false;
-        a0 = first_step_search(s0, best, deadline, late);
-        have_a0 = true;
-        if (late) return out_of_time(start, out, clock, t0);
-        if (best < threshold) return declare_infeasible(s0, goal, a0, out, clock, t0);
-      }
-    }
-    SqpSettings<Scalar> first = settings_.sqp;
-    if (warm) first.max_iter = std::min(first.max_iter, settings_.replan_max_iter);
-    if (first.time_budget_us > 0) {
-      const std::uint64_t spent = clock.now_us() - t0;
-      // A solve begins with an evaluation of the derivatives, whose work is lost if the
-      // deadline cuts it: not started when the last one measured would not fit. Each refusal
-      // halves that measurement, so one inflated by a preemption or a cold cache cannot refuse
-      // forever.
-      if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent) {
-        evaluation_us_ /= 2;
-        return out_of_time(start, out, clock, t0);
-      }
-      first.time_budget_us -= spent;
-    }
-    Status st = Solver::solve(nlp_, first, start, workspace_, result_, clock);
-    if (result_.evaluation_us > 0) evaluation_us_ = result_.evaluation_us;
-    // A cold solve declared infeasible by the SQP may have met a local least-violation point:
-    // one restart from a second guess that starts with the largest-margin first action.
-    bool late = false;
-    if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !have_a0) {
-      Scalar best = Scalar(0);
-      a0 = first_step_search(s0, best, deadline, late);
-    }
-    // The restart is an extra chance, not part of the verdict: no time for it leaves the
-    // first solve's verdict.
-    if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !late) {
-      SqpSettings<Scalar> again = settings_.sqp;
-      again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
-      // A restart that is elastic in each of its first 3 iterations with at least 80 % of the
-      // first verdict's violation left is abandoned (it is heading for the same least-violation
-      // point): on the 206 SQP-infeasible tasks of 1000 random N = 4 tasks this cut the
-      // restarts' iterations by 21 % and lost none of the 19 that they solve (nor any with
-      // the objective off, or in float; abandoning after 2 elastic iterations lost 2-3).
-      again.abandon_iter = 3;
-      again.abandon_elastic = 3;
-      again.abandon_violation = Scalar(0.8) * result_.max_violation;
-      const std::uint64_t spent = clock.now_us() - t0;
-      bool time_left = true;
-      if (again.time_budget_us > 0) {
-        time_left = spent < again.time_budget_us && evaluation_us_ <= again.time_budget_us - spent;
-        again.time_budget_us = time_left ? again.time_budget_us - spent : 1;
-      }
-      if (time_left) {
-        start = typename Solver::Start{};
-        start.x = Nlp::to_scaled(restart_guess(s0, goal, a0));
-        // Only a solved restart replaces the first verdict (whose least-violation point is
-        // kept otherwise: saved here rather than in a second SqpResult, to save memory).
-        const typename Nlp::Vec first_x = result_.x;
-        const Scalar first_f = result_.f, first_violation = result_.max_violation;
-        const int first_iterations = result_.iterations;
-        if (Solver::solve(nlp_, again, start, workspace_, result_, clock) == Status::solved) {
-          st = Status::solved;
-        } else {
-          result_ = typename Solver::Result{};
-          result_.status = Status::infeasible;
-          result_.x = first_x;
-          result_.f = first_f;
-          result_.max_violation = first_violation;
-          result_.iterations = first_iterations;
-        }
-      }
-    }
-    // A plan whose nets cannot be evaluated at the solution is no plan.
-    if (!fill(result_, out, st == Status::time_limit) && st == Status::solved) st = Status::numerical_failure;
-    has_previous_ = st == Status::solved;
-    out.status = st;
-    out.solve_us = clock.now_us() - t0;
-    return st;
-  }
+  Status attempt(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out, const ClockRef& clock, std::uint64_t t0);
 
   Scalar first_step_margin(const Vec2& s0, const Vec2& a) const {
     typename Mlp<Scalar, MModel>::Input in;
@@ -684,8 +533,7 @@ class FootstepPlanner {
   }
 
   // The time budget ran out before the SQP started: the plan is the start guess, unsolved.
-  template <class Clock>
-  Status out_of_time(const typename Solver::Start& start, PlanType& out, const Clock& clock, std::uint64_t t0) {
+  Status out_of_time(const typename Solver::Start& start, PlanType& out, const ClockRef& clock, std::uint64_t t0) {
     result_ = typename Solver::Result{};
     result_.status = Status::time_limit;
     result_.x = start.x;
@@ -698,8 +546,7 @@ class FootstepPlanner {
 
   // No first action satisfies the margin: the result is the cold-start guess with the
   // largest-margin first action a0 (the least violation of the first margin row).
-  template <class Clock>
-  Status declare_infeasible(const Vec2& s0, const Vec2& goal, const Vec2& a0, PlanType& out, const Clock& clock,
+  Status declare_infeasible(const Vec2& s0, const Vec2& goal, const Vec2& a0, PlanType& out, const ClockRef& clock,
                             std::uint64_t t0) {
     typename Nlp::Vec x = initial_guess(s0, goal);
     x.template segment<2>(Nlp::action_index(0)) = a0;
@@ -778,5 +625,164 @@ class FootstepPlanner {
   bool has_previous_ = false;
   std::uint64_t evaluation_us_ = 0;  // the last budgeted solve's evaluation of the derivatives
 };
+
+template <typename Scalar, int N, class PModel, class MModel>
+Status FootstepPlanner<Scalar, N, PModel, MModel>::run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out,
+                                                      const ClockRef& clock) {
+  const std::uint64_t t0 = clock.now_us();
+  Status st = attempt(s0, goal, warm, out, clock, t0);
+  // A warm start that fails (an iteration cap of its own, or a verdict of infeasible) is
+  // no verdict on the task: the shifted plan can be a poor guess for it. Solve it cold, in
+  // what is left of the time budget.
+  if (warm && (st == Status::infeasible || st == Status::iteration_limit || st == Status::numerical_failure)) {
+    const int warm_iterations = out.iterations;
+    const std::uint64_t budget = settings_.sqp.time_budget_us;
+    if (budget == 0 || clock.now_us() - t0 < budget) {
+      st = attempt(s0, goal, false, out, clock, t0);
+      out.iterations += warm_iterations;
+    }
+  }
+  return st;
+}
+
+template <typename Scalar, int N, class PModel, class MModel>
+Status FootstepPlanner<Scalar, N, PModel, MModel>::attempt(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out,
+                                                          const ClockRef& clock, std::uint64_t t0) {
+  out = PlanType{};
+  out.states.col(0) = s0;
+  if (!ready_) return out.status = Status::bad_settings;
+  if (!s0.allFinite() || !goal.allFinite() || !Box::contains_state(s0(0), s0(1)) ||
+      !Box::contains_state(goal(0), goal(1))) {
+    out.states.col(0) = s0.allFinite() ? s0 : Vec2::Zero();
+    return out.status = Status::bad_input;
+  }
+  // Receding horizon shifts the previous solution by one step; re-solving the same task
+  // (s0 nearer the previous s_0 than the previous s_1) keeps it unshifted.
+  bool shift = true;
+  if (warm) {
+    const Vec2 r = Vec2(Box::y_max - Box::y_min, Box::xd_max - Box::xd_min);
+    const Vec2 prev_s1 = nlp_.state(Nlp::from_scaled(result_.x), 1);  // nlp_ still holds the previous task
+    shift = (s0 - prev_s1).cwiseQuotient(r).squaredNorm() < (s0 - nlp_.s0).cwiseQuotient(r).squaredNorm();
+  }
+  nlp_.s0 = s0;
+  nlp_.goal = goal;
+  typename Solver::Start start;
+  if (warm && !shift) {
+    start = Solver::Start::from(result_);  // the goal is data: nothing to move
+  } else if (warm) {
+    start = Solver::Start::from(result_);
+    // Shift by one step: (a_n, s_{n+1}) <- (a_{n+1}, s_{n+2}). The new last step repeats the
+    // previous one, (s_{N-1}, a_{N-1}) = the previous (s_{N-1}, a_{N-1}), which reached the
+    // goal: its dynamics row holds, and the gap is one step (previous s_{N-1} to the goal)
+    // in row N-2. Starting s_{N-1} at the goal instead (with the last action repeated from
+    // there) left a gap of P(goal, a_{N-1}) - goal, usually larger: on the warm replans
+    // from s_1 of the solved plans of 1000 random N = 4 tasks this repeat solved 571 of
+    // 571 in 1993 iterations (float; the goal start: 568 in 2643) and 568 of 568 in 3795
+    // (double; 566 in 4589).
+    const typename Nlp::Vec prev = Nlp::from_scaled(result_.x);
+    typename Nlp::Vec x = prev;
+    if constexpr (N > 1) {
+      for (int n = 0; n + 1 < N; ++n) {
+        x.template segment<2>(Nlp::action_index(n)) = prev.template segment<2>(Nlp::action_index(n + 1));
+        x.template segment<2>(Nlp::state_index(n + 1)) =
+            Vec2(prev.template segment<2>(Nlp::state_index(n + 2 < N ? n + 2 : N - 1)));
+      }
+    }
+    for (int n = 0; n + 1 < N; ++n) {
+      start.lambda_E.template segment<2>(2 * n) = result_.lambda_E.template segment<2>(2 * (n + 1));
+      start.lambda_I(n) = result_.lambda_I(n + 1);
+    }
+    start.x = Nlp::to_scaled(x);
+  } else {
+    start.x = Nlp::to_scaled(initial_guess(s0, goal));
+  }
+  // Pre-check: some a_0 must reach M >= epsilon - precheck_slack. The start's own a_0 is
+  // tried first: when it is a witness the grid search is not needed (most feasible tasks,
+  // and nearly every warm replan).
+  Vec2 a0 = Vec2::Zero();
+  bool have_a0 = false;
+  const std::uint64_t budget = settings_.sqp.time_budget_us;
+  const Deadline deadline = budget > 0 ? Deadline::on(clock, t0 + budget) : Deadline{};
+  if (nlp_.margin_on && settings_.precheck_slack >= Scalar(0)) {
+    const Scalar threshold = nlp_.epsilon - settings_.precheck_slack;
+    const Vec2 guess_a0 = Nlp::from_scaled(start.x).template segment<2>(Nlp::action_index(0));
+    if (!(first_step_margin(s0, guess_a0) >= threshold)) {
+      Scalar best = Scalar(0);
+      bool late = false;
+      a0 = first_step_search(s0, best, deadline, late);
+      have_a0 = true;
+      if (late) return out_of_time(start, out, clock, t0);
+      if (best < threshold) return declare_infeasible(s0, goal, a0, out, clock, t0);
+    }
+  }
+  SqpSettings<Scalar> first = settings_.sqp;
+  if (warm) first.max_iter = std::min(first.max_iter, settings_.replan_max_iter);
+  if (first.time_budget_us > 0) {
+    const std::uint64_t spent = clock.now_us() - t0;
+    // A solve begins with an evaluation of the derivatives, whose work is lost if the
+    // deadline cuts it: not started when the last one measured would not fit. Each refusal
+    // halves that measurement, so one inflated by a preemption or a cold cache cannot refuse
+    // forever.
+    if (spent >= first.time_budget_us || evaluation_us_ > first.time_budget_us - spent) {
+      evaluation_us_ /= 2;
+      return out_of_time(start, out, clock, t0);
+    }
+    first.time_budget_us -= spent;
+  }
+  Status st = Solver::solve(nlp_, first, start, workspace_, result_, clock);
+  if (result_.evaluation_us > 0) evaluation_us_ = result_.evaluation_us;
+  // A cold solve declared infeasible by the SQP may have met a local least-violation point:
+  // one restart from a second guess that starts with the largest-margin first action.
+  bool late = false;
+  if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !have_a0) {
+    Scalar best = Scalar(0);
+    a0 = first_step_search(s0, best, deadline, late);
+  }
+  // The restart is an extra chance, not part of the verdict: no time for it leaves the
+  // first solve's verdict.
+  if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !late) {
+    SqpSettings<Scalar> again = settings_.sqp;
+    again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
+    // A restart that is elastic in each of its first 3 iterations with at least 80 % of the
+    // first verdict's violation left is abandoned (it is heading for the same least-violation
+    // point): on the 206 SQP-infeasible tasks of 1000 random N = 4 tasks this cut the
+    // restarts' iterations by 21 % and lost none of the 19 that they solve (nor any with
+    // the objective off, or in float; abandoning after 2 elastic iterations lost 2-3).
+    again.abandon_iter = 3;
+    again.abandon_elastic = 3;
+    again.abandon_violation = Scalar(0.8) * result_.max_violation;
+    const std::uint64_t spent = clock.now_us() - t0;
+    bool time_left = true;
+    if (again.time_budget_us > 0) {
+      time_left = spent < again.time_budget_us && evaluation_us_ <= again.time_budget_us - spent;
+      again.time_budget_us = time_left ? again.time_budget_us - spent : 1;
+    }
+    if (time_left) {
+      start = typename Solver::Start{};
+      start.x = Nlp::to_scaled(restart_guess(s0, goal, a0));
+      // Only a solved restart replaces the first verdict (whose least-violation point is
+      // kept otherwise: saved here rather than in a second SqpResult, to save memory).
+      const typename Nlp::Vec first_x = result_.x;
+      const Scalar first_f = result_.f, first_violation = result_.max_violation;
+      const int first_iterations = result_.iterations;
+      if (Solver::solve(nlp_, again, start, workspace_, result_, clock) == Status::solved) {
+        st = Status::solved;
+      } else {
+        result_ = typename Solver::Result{};
+        result_.status = Status::infeasible;
+        result_.x = first_x;
+        result_.f = first_f;
+        result_.max_violation = first_violation;
+        result_.iterations = first_iterations;
+      }
+    }
+  }
+  // A plan whose nets cannot be evaluated at the solution is no plan.
+  if (!fill(result_, out, st == Status::time_limit) && st == Status::solved) st = Status::numerical_failure;
+  has_previous_ = st == Status::solved;
+  out.status = st;
+  out.solve_us = clock.now_us() - t0;
+  return st;
+}
 
 }  // namespace fmp

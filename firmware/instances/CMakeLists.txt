@@ -1,0 +1,12 @@
+# fmp::planner_instances: the planners that the host tools and tests use, FootstepPlanner<S, N>
+# for S = double, float and N = 1..6 over the committed models, instantiated once per build.
+# A unit that includes fmp/planner_instances.hpp and links this library does not compile the
+# planner's solve itself (about 8 s of g++ per planner). Not installed: the firmware stays
+# header-only for users, who may instantiate their own planners the same way.
+add_library(fmp_planner_instances STATIC planners_double.cpp planners_float.cpp)
+add_library(fmp::planner_instances ALIAS fmp_planner_instances)
+target_include_directories(fmp_planner_instances PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fmp_planner_instances PUBLIC fmp::firmware_strict)
+fmp_warnings(fmp_planner_instances)
+# Position-independent: fmp::planning links it, and the Python module links that.
+set_target_properties(fmp_planner_instances PROPERTIES POSITION_INDEPENDENT_CODE ON)
