@@ -24,8 +24,9 @@ set_target_properties(fmp_firmware_strict PROPERTIES EXPORT_NAME firmware_strict
 target_link_libraries(fmp_firmware_strict INTERFACE fmp_firmware)
 target_compile_definitions(fmp_firmware_strict INTERFACE EIGEN_NO_MALLOC)
 
-# Compiled planners for the project's own host tools and tests (not installed, not bare metal).
-if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+# Compiled planners for the project's own host tools and tests (not installed, not bare metal,
+# not built for a project that only consumes the firmware).
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic" AND (FMP_BUILD_TESTS OR FMP_BUILD_HOST_TOOLS))
   add_subdirectory(instances)
 endif()
 
