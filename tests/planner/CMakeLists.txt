@@ -4,7 +4,7 @@ fmp_add_test(test_planner SOURCES test_planner.cpp test_planner_properties.cpp L
 # it through dlsym), and the no-heap guarantee is shown by this test in the other host builds,
 # by test_eigen_checks and by the Cortex-M7 link check.
 if(NOT FMP_SANITIZE)
-  fmp_add_test(test_planner_no_alloc SOURCES test_planner_no_alloc.cpp LIBS fmp::firmware_strict)
+  fmp_add_test(test_planner_no_alloc SOURCES test_planner_no_alloc.cpp LIBS fmp::planner_instances)
 endif()
 fmp_add_test(test_symmetric_eigen SOURCES test_symmetric_eigen.cpp LIBS fmp::firmware_strict)
 # Defines eigen_assert itself (Eigen's checks live under NDEBUG): its own executable.

@@ -7,7 +7,7 @@
 #include <dlfcn.h>
 #include <new>
 
-#include "fmp/footstep_planner.hpp"
+#include "fmp/planner_instances.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0}, g_news{0}, g_mallocs{0};
