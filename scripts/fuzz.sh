@@ -7,7 +7,7 @@
 # build (or the toolchain: clang++, libFuzzer) is missing.
 #
 # Usage: scripts/fuzz.sh SECONDS [TARGET...]     (TARGET: fuzz_csv or csv; default: all)
-# Environment: FMP_FUZZ_JOBS (build parallelism, default 2), FMP_FUZZ_RSS_MB (default 2048).
+# Environment: FMP_FUZZ_JOBS (build jobs and targets run at once, default 2), FMP_FUZZ_RSS_MB (default 2048).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
@@ -67,26 +67,42 @@ max_len_of() {
 }
 
 mkdir -p "$build/logs"
-status=0
-total_execs=0
-for t in "${targets[@]}"; do
-  corpus=$build/corpus/${t#fuzz_}
-  artifacts=$build/artifacts/$t
-  log=$build/logs/$t.log
+# run_target T: one in-process run of T (no -jobs/-fork: a single worker, its statistics in its
+# own output); -timeout is per input, -rss_limit_mb also caps single allocations
+# (malloc_limit_mb). Writes its exit status to logs/T.rc.
+run_target() {
+  local t=$1 corpus=$build/corpus/${1#fuzz_} artifacts=$build/artifacts/$1 log=$build/logs/$1.log
   rm -rf "$corpus"
   mkdir -p "$corpus" "$artifacts"
   cp tests/fuzz/corpus/"${t#fuzz_}"/* "$corpus"/ 2>/dev/null || true
-  before=$(find "$artifacts" -type f | wc -l)
-  # One in-process run (no -jobs/-fork: a single worker, its statistics in its own output);
-  # -timeout is per input, -rss_limit_mb also caps single allocations (malloc_limit_mb).
+  find "$artifacts" -type f | wc -l >"$build/logs/$t.before"
   "$build/$t" "$corpus" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb="$rss_mb" \
     -timeout=10 -max_len="$(max_len_of "$t")" -artifact_prefix="$artifacts/" >"$log" 2>&1
-  rc=$?
+  echo $? >"$build/logs/$t.rc"
+}
+# The targets run $jobs at a time (each is one process); the report follows the target order.
+running=0
+for t in "${targets[@]}"; do
+  run_target "$t" &
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n
+    running=$((running - 1))
+  fi
+done
+wait
+status=0
+total_execs=0
+for t in "${targets[@]}"; do
+  artifacts=$build/artifacts/$t
+  log=$build/logs/$t.log
+  rc=$(cat "$build/logs/$t.rc" 2>/dev/null || echo 1)
+  before=$(cat "$build/logs/$t.before" 2>/dev/null || echo 0)
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   [ -z "$execs" ] && execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
   execs=${execs:-0}
   crashes=$(($(find "$artifacts" -type f | wc -l) - before))
-  [ $rc -ne 0 ] && [ $crashes -eq 0 ] && crashes=1  # died without saving an input
+  [ "$rc" -ne 0 ] && [ $crashes -eq 0 ] && crashes=1  # died without saving an input
   total_execs=$((total_execs + execs))
   printf '%-16s %12s executions  %d crashes  (%s s, exit %d)\n' "$t" "$execs" "$crashes" "$seconds" "$rc"
   if [ $crashes -gt 0 ]; then
