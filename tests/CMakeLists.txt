@@ -12,6 +12,16 @@ endif()
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# Native builds compile the test drivers at -O1: they cost their instantiations, and -O1 builds
+# them 20-30 % faster than -O3. What they call through fmp::planner_instances, the tools, the HIL
+# binaries, the benchmarks and the cross builds' tests keep the build type's level.
+if(NOT CMAKE_CROSSCOMPILING)
+  set(fmp_test_opt_default ON)
+else()
+  set(fmp_test_opt_default OFF)
+endif()
+option(FMP_TEST_DRIVERS_O1 "Compile the test drivers at -O1 in optimized builds" ${fmp_test_opt_default})
+
 add_library(fmp_test_main STATIC test_main.cpp)
 target_link_libraries(fmp_test_main PUBLIC Catch2::Catch2)
 
@@ -22,6 +32,9 @@ function(fmp_add_test name)
   cmake_parse_arguments(T "" "PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE fmp_test_main ${T_LIBS})
+  if(FMP_TEST_DRIVERS_O1)
+    target_compile_options(${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  endif()
   target_compile_definitions(${name} PRIVATE
     FMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   fmp_warnings(${name})

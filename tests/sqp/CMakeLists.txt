@@ -9,7 +9,3 @@ else()
 endif()
 fmp_add_test(test_sqp SOURCES test_sqp_hs.cpp ${fmp_hs_sources} test_sqp_api.cpp LIBS fmp::firmware_strict LABELS sqp)
 target_compile_definitions(test_sqp PRIVATE FMP_HS_FULL_SET=$<BOOL:${FMP_HS_FULL_SET}>)
-# The parts' build time is the solver's instantiations, not optimization: -O1 builds them about a
-# fifth faster than -O3 and gives the same iterates (the miss lists and every iteration count
-# compare equal; IEEE arithmetic does not depend on the level, and no level contracts to FMA).
-set_source_files_properties(${fmp_hs_sources} PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O1>")
