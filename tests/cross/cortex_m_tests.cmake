@@ -10,6 +10,10 @@
 #                               (FAILS when one grows by more than 2 %)
 #   cortex_m7.planner_image.size     size report; FAILS when flash > FMP_FLASH_BUDGET or
 #                               RAM (.data + .bss + stack high-water mark) > FMP_RAM_BUDGET
+#   cortex_m7.node_image        PlannerNode<float, 4> on a recorded HIL frame sequence: the same
+#                               apexes answered as by the HIL run's node
+#   cortex_m7.node_image.icount instructions per answered frame, the fallback search
+#   cortex_m7.node_image.size   its size report against the flash and RAM budgets
 #   cortex_m7.no_heap.*         the no-heap link check: clean code links, allocations don't
 set(FMP_QEMU_SYSTEM_ARM qemu-system-arm CACHE STRING "qemu-system-arm for the bare-metal tests")
 set(FMP_ICOUNT_SHIFT 3 CACHE STRING "QEMU -icount shift for instruction counts (2^S ns/insn)")
@@ -95,6 +99,30 @@ if(TARGET fmp_planner_image)
             -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake)
   set_tests_properties(cortex_m7.planner_image.size PROPERTIES TIMEOUT 300
     LABELS "cross;qemu;size;planner")
+endif()
+
+if(TARGET fmp_node_image)
+  string(REPLACE ";" "|" _qemu_arg "${_qemu}")
+  set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
+  set(_img $<TARGET_FILE:fmp_node_image>)
+  add_test(NAME cortex_m7.node_image
+    COMMAND ${CMAKE_COMMAND} "-DQEMU=${_qemu_arg}" -DIMAGE=${_img} "-DREQUIRE=RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_node_image.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.node_image PROPERTIES TIMEOUT 300 LABELS "cross;qemu;node")
+  add_test(NAME cortex_m7.node_image.icount
+    COMMAND ${CMAKE_COMMAND}
+            "-DQEMU=${_qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
+            -DIMAGE=${_img} -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT}
+            "-DREQUIRE=PASS icount.calibration.*fallback search.*RESULT: PASS"
+            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_node_image.icount.log -DTIMEOUT=240 -P ${_run})
+  set_tests_properties(cortex_m7.node_image.icount PROPERTIES TIMEOUT 300 LABELS "cross;qemu;icount;node")
+  add_test(NAME cortex_m7.node_image.size
+    COMMAND ${CMAKE_COMMAND} -DELF=${_img} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
+            "-DQEMU=${_qemu_arg}" -DENFORCE=ON
+            -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fmp_node_image.size.txt
+            -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake)
+  set_tests_properties(cortex_m7.node_image.size PROPERTIES TIMEOUT 300 LABELS "cross;qemu;size;node")
 endif()
 
 # The no-heap check, both ways: a separate small project (tests/cross/no_heap_probe) built

@@ -93,6 +93,7 @@ struct NodeConfig {
   std::uint64_t solve_budget_us = 20000;      // SQP time budget per apex; 0: never solve
   std::uint64_t action_deadline_us = 0;       // apex reception -> action due; 0: no deadline
   std::uint64_t fallback_reserve_us = 2000;   // time kept for the fallback search + sending
+                                              // (a 400 MHz Cortex-M7 needs 9000: node image)
   std::uint64_t state_max_age_us = 50000;     // older ApexStates are stale (0: never)
   std::uint64_t state_timeout_us = 2000000;   // E2E re-sync after a gap this long
   std::uint64_t goal_timeout_us = 0;          // goal expires without a refresh (0: never)

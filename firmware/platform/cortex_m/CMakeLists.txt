@@ -8,6 +8,8 @@
 #   fmp_size_report         text/data/bss, weights, stack high-water mark of fmp_selftest
 #   fmp_planner_image       the planner-only image (planner_image/): FootstepPlanner<float, 4>
 #   fmp_planner_size_report its size report against the flash and RAM budgets
+#   fmp_node_image          the planner node on a recorded HIL frame sequence (node_image/)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FmpCortexM.cmake)
 add_subdirectory(selftest)
 add_subdirectory(planner_image)
+add_subdirectory(node_image)
