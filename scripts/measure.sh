@@ -283,14 +283,15 @@ measure_m7() {
   fi
   if [ $DO_BUILD -eq 1 ]; then
     [ -f "$b/CMakeCache.txt" ] || cmake --preset cortex-m7 > /dev/null
-    echo "cmake --build --preset cortex-m7 --target fmp_planner_image fmp_selftest" >> "$WORK/m7/commands.txt"
-    cmake --build --preset cortex-m7 -j"$JOBS" --target fmp_planner_image fmp_selftest >&2
+    echo "cmake --build --preset cortex-m7 --target fmp_planner_image fmp_selftest fmp_node_image" >> "$WORK/m7/commands.txt"
+    cmake --build --preset cortex-m7 -j"$JOBS" --target fmp_planner_image fmp_selftest fmp_node_image >&2
   fi
   { arm-none-eabi-g++ --version | head -1; } > "$WORK/m7/compiler.txt" 2>/dev/null || true
   [ -f "$b/CTestTestfile.cmake" ] || { echo "$b is not configured" > "$WORK/m7/failed.txt"; return 1; }
   local t
   for t in cortex_m7.planner_image.icount cortex_m7.selftest.icount cortex_m7.planner_image.size \
-           cortex_m7.planner_image.deadline; do
+           cortex_m7.planner_image.deadline cortex_m7.node_image cortex_m7.node_image.icount \
+           cortex_m7.node_image.size; do
     run_ctest m7 "$b" "$t" "$root/$b/tests/cross" "$WORK/m7" "$WORK/m7/$t.txt"
   done
 }
@@ -872,7 +873,8 @@ def sec_m7(d):
          "(`tests/cross/cortex_m_tests.cmake`), their logs written here.\n"]
     failed = []
     for t in ("cortex_m7.planner_image.icount", "cortex_m7.selftest.icount", "cortex_m7.planner_image.size",
-              "cortex_m7.planner_image.deadline"):
+              "cortex_m7.planner_image.deadline", "cortex_m7.node_image", "cortex_m7.node_image.icount",
+              "cortex_m7.node_image.size"):
         rc = read(os.path.join(d, t + ".txt.rc"), "?").strip()
         if rc != "0":
             failed.append("%s (exit %s)" % (t, rc))
@@ -917,6 +919,36 @@ def sec_m7(d):
             o.append("| %s | %s | %s (%s) | %s | %s | %s: %s |" % (M(int(b)), sv, cut, safe, M(int(mean)),
                                                                   format(int(worst), ","), format(int(target), ","),
                                                                   verdict.lower()))
+    node = read(os.path.join(d, "fmp_node_image.icount.log"), "") or read(
+        os.path.join(d, "cortex_m7.node_image.icount.txt"), "")
+    nrun = read(os.path.join(d, "fmp_node_image.log"), "") or read(os.path.join(d, "cortex_m7.node_image.txt"), "")
+    nsize = read(os.path.join(d, "fmp_node_image.size.txt"), "") or read(
+        os.path.join(d, "cortex_m7.node_image.size.txt"), "")
+    rows = re.findall(r"node\.replay/(replay, [^:]+|fallback search[^:]*): (\d+) solves, median (\d+), p90 (\d+), "
+                      r"max (\d+) instructions", node)
+    if rows:
+        o += ["", "The planner node (`fmp_node_image`: one static PlannerNode<float, 4>) on the frames a node received "
+              "in a `hil_faults` run (`node_image/recorded_replay.hpp`), in the HIL node's lockstep loop "
+              "(`cortex_m7.node_image`, `.icount`, `.size`).\n"]
+        note = re.search(r"note node\.replay: (.*)", nrun)
+        if note:
+            o.append("- Run: %s." % note.group(1).strip())
+        nfl = re.search(r"flash \(text \+ data load image\): (\d+) B of (\d+) B", nsize)
+        nram = re.search(r"RAM needed: static (\d+) B .*?\+ stack high-water (\d+) B = (\d+) B of (\d+) B", nsize)
+        if nfl and nram:
+            o.append("- Flash %s B, RAM %s B (%s B static, the replay and its statistics included, plus a stack "
+                     "high-water mark of %s B), against %s / %s KiB." %
+                     (format(int(nfl.group(1)), ","), format(int(nram.group(3)), ","), format(int(nram.group(1)), ","),
+                      format(int(nram.group(2)), ","), int(nfl.group(2)) // 1024, int(nram.group(4)) // 1024))
+        o += ["", "| instructions per | count | median | p90 | max |", "|---|---|---|---|---|"]
+        for what, n, med, p90, mx in rows:
+            o.append("| %s | %s | %s | %s | %s |" % (what, n, format(int(med), ","), format(int(p90), ","),
+                                                    format(int(mx), ",")))
+        res = re.search(r"fallback reserve: (\d+) us = (\d+) instructions at (\d+) per us", node)
+        if res:
+            o.append("\nThe fallback search must fit the reserve a %s MHz M7 needs: %s us, %s instructions "
+                     "(`cortex_m7.node_image.icount` fails otherwise)." % (res.group(3), res.group(1),
+                                                                          format(int(res.group(2)), ",")))
     st = re.search(r"stack: high-water (\d+)", log)
     self = read(os.path.join(d, "fmp_selftest.icount.log"), "") or read(
         os.path.join(d, "cortex_m7.selftest.icount.txt"), "")
