@@ -38,10 +38,15 @@ function(fmp_add_test name)
   target_compile_definitions(${name} PRIVATE
     FMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   fmp_warnings(${name})
-  # catch_discover_tests flattens list arguments: escape the separators so every label survives.
+  catch_discover_tests(${name} TEST_PREFIX "${T_PREFIX}")
+  # Labels are set by a script of our own, included after the discovered tests: Catch2 2.13
+  # passes PROPERTIES through a command line that splits a list, so only the first label
+  # would survive there. Its discovery script names the tests in ${name}_TESTS.
   set(labels unit ${T_LABELS})
-  string(REPLACE ";" "\\;" labels "${labels}")
-  catch_discover_tests(${name} TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${labels_script}"
+       "if(DEFINED ${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${labels}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
   set_property(GLOBAL APPEND PROPERTY FMP_TEST_TARGETS ${name})
 endfunction()
 
@@ -88,3 +93,10 @@ else()
     endif()
   endforeach()
 endif()
+
+# A Catch2 test's labels reach ctest (only the first one did once, so `-L gate` matched
+# nothing and the sanitizer preset's exclusion did not exclude): the SQP tests carry `sqp`.
+add_test(NAME ctest_labels_reach_catch_tests
+         COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${PROJECT_BINARY_DIR} -N -L "^sqp$")
+set_tests_properties(ctest_labels_reach_catch_tests PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "Total Tests: [1-9]")
