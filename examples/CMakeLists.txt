@@ -18,7 +18,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
               -P ${PROJECT_SOURCE_DIR}/tests/cross/run_qemu_image.cmake)
     set_tests_properties(example_bare_metal_loop PROPERTIES TIMEOUT 300 LABELS "cross;qemu;example")
   endif()
-elseif(TARGET fmp::sim)
+elseif(TARGET fmp::sim AND NOT FMP_SANITIZE)  # user code: run by the host build, not re-checked under the sanitizers
   add_executable(example_receding_horizon receding_horizon/main.cpp)
   target_link_libraries(example_receding_horizon PRIVATE fmp::firmware fmp::sim)
   fmp_warnings(example_receding_horizon)

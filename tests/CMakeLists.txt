@@ -12,15 +12,10 @@ endif()
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# Native builds compile the test drivers at -O1: they cost their instantiations, and -O1 builds
-# them 20-30 % faster than -O3. What they call through fmp::planner_instances, the tools, the HIL
-# binaries, the benchmarks and the cross builds' tests keep the build type's level.
-if(NOT CMAKE_CROSSCOMPILING)
-  set(fmp_test_opt_default ON)
-else()
-  set(fmp_test_opt_default OFF)
-endif()
-option(FMP_TEST_DRIVERS_O1 "Compile the test drivers at -O1 in optimized builds" ${fmp_test_opt_default})
+# The test drivers are compiled at -O1: they cost their instantiations, and -O1 builds them
+# 20-30 % faster than -O3. What they call through fmp::planner_instances, the tools, the HIL
+# binaries, the benchmarks and the bare-metal images keep the build type's level.
+option(FMP_TEST_DRIVERS_O1 "Compile the test drivers at -O1 in optimized builds" ON)
 
 add_library(fmp_test_main STATIC test_main.cpp)
 target_link_libraries(fmp_test_main PUBLIC Catch2::Catch2)
