@@ -47,23 +47,40 @@ if(TARGET fmp_selftest)
     LABELS "cross;qemu;icount")
 endif()
 
+# fmp_m7_image_tests(NAME TARGET LABEL ICOUNT_REQUIRE): the three tests every product image has:
+#   NAME         the image's checks (exit status 0, "RESULT: PASS")
+#   NAME.icount  -icount: calibration and measurements; ICOUNT_REQUIRE must appear in the log
+#   NAME.size    the size report, FAILS over FMP_FLASH_BUDGET or FMP_RAM_BUDGET
+# Logs: <build>/tests/cross/TARGET.log, TARGET.icount.log, TARGET.size.txt.
+function(fmp_m7_image_tests name target label icount_require)
+  string(REPLACE ";" "|" qemu_arg "${_qemu}")
+  set(run ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
+  set(img $<TARGET_FILE:${target}>)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/${target})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} "-DQEMU=${qemu_arg}" -DIMAGE=${img} "-DREQUIRE=RESULT: PASS"
+            -DLOG=${out}.log -DTIMEOUT=240 -P ${run})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 LABELS "cross;qemu;${label}")
+  add_test(NAME ${name}.icount
+    COMMAND ${CMAKE_COMMAND}
+            "-DQEMU=${qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
+            -DIMAGE=${img} -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT}
+            "-DREQUIRE=PASS icount.calibration.*${icount_require}.*RESULT: PASS"
+            -DLOG=${out}.icount.log -DTIMEOUT=240 -P ${run})
+  set_tests_properties(${name}.icount PROPERTIES TIMEOUT 300 LABELS "cross;qemu;icount;${label}")
+  add_test(NAME ${name}.size
+    COMMAND ${CMAKE_COMMAND} -DELF=${img} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
+            "-DQEMU=${qemu_arg}" -DENFORCE=ON
+            -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET}
+            -DOUT=${out}.size.txt -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake)
+  set_tests_properties(${name}.size PROPERTIES TIMEOUT 300 LABELS "cross;qemu;size;${label}")
+endfunction()
+
 if(TARGET fmp_planner_image)
   string(REPLACE ";" "|" _qemu_arg "${_qemu}")
   set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
   set(_img $<TARGET_FILE:fmp_planner_image>)
-  add_test(NAME cortex_m7.planner_image
-    COMMAND ${CMAKE_COMMAND} "-DQEMU=${_qemu_arg}" -DIMAGE=${_img} "-DREQUIRE=RESULT: PASS"
-            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.log -DTIMEOUT=240 -P ${_run})
-  set_tests_properties(cortex_m7.planner_image PROPERTIES TIMEOUT 300
-    LABELS "cross;qemu;planner")
-  add_test(NAME cortex_m7.planner_image.icount
-    COMMAND ${CMAKE_COMMAND}
-            "-DQEMU=${_qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
-            -DIMAGE=${_img} -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT}
-            "-DREQUIRE=PASS icount.calibration.*measure planner.n4.float/plan.*RESULT: PASS"
-            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.icount.log -DTIMEOUT=240 -P ${_run})
-  set_tests_properties(cortex_m7.planner_image.icount PROPERTIES TIMEOUT 300
-    LABELS "cross;qemu;icount;planner")
+  fmp_m7_image_tests(cortex_m7.planner_image fmp_planner_image planner "measure planner.n4.float/plan")
   set_tests_properties(cortex_m7.planner_image.icount PROPERTIES FIXTURES_SETUP fmp_m7_icount_log)
   # Deadlines that hold on the instruction clock: 1000 random cold plans per budget (0.5-4 M
   # instructions); the image FAILS a budget whose worst overshoot exceeds 10 % + 50 000.
@@ -90,39 +107,10 @@ if(TARGET fmp_planner_image)
     set_tests_properties(cortex_m7.planner_image.icount_gate cortex_m7.planner_image.icount_gate_rejects_growth
       PROPERTIES FIXTURES_REQUIRED fmp_m7_icount_log LABELS "cross;icount;gate;planner")
   endif()
-  # The budgets of issue 7: flash <= 256 KiB, RAM (static + stack high-water mark) <= 64 KiB.
-  add_test(NAME cortex_m7.planner_image.size
-    COMMAND ${CMAKE_COMMAND} -DELF=${_img} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
-            "-DQEMU=${_qemu_arg}" -DENFORCE=ON
-            -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET}
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.size.txt
-            -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake)
-  set_tests_properties(cortex_m7.planner_image.size PROPERTIES TIMEOUT 300
-    LABELS "cross;qemu;size;planner")
 endif()
 
 if(TARGET fmp_node_image)
-  string(REPLACE ";" "|" _qemu_arg "${_qemu}")
-  set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_qemu_image.cmake)
-  set(_img $<TARGET_FILE:fmp_node_image>)
-  add_test(NAME cortex_m7.node_image
-    COMMAND ${CMAKE_COMMAND} "-DQEMU=${_qemu_arg}" -DIMAGE=${_img} "-DREQUIRE=RESULT: PASS"
-            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_node_image.log -DTIMEOUT=240 -P ${_run})
-  set_tests_properties(cortex_m7.node_image PROPERTIES TIMEOUT 300 LABELS "cross;qemu;node")
-  add_test(NAME cortex_m7.node_image.icount
-    COMMAND ${CMAKE_COMMAND}
-            "-DQEMU=${_qemu_arg}|-icount|shift=${FMP_ICOUNT_SHIFT},align=off"
-            -DIMAGE=${_img} -DSEMIHOSTING_ARGS=nochecks,icount=${FMP_ICOUNT_SHIFT}
-            "-DREQUIRE=PASS icount.calibration.*fallback search.*RESULT: PASS"
-            -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_node_image.icount.log -DTIMEOUT=240 -P ${_run})
-  set_tests_properties(cortex_m7.node_image.icount PROPERTIES TIMEOUT 300 LABELS "cross;qemu;icount;node")
-  add_test(NAME cortex_m7.node_image.size
-    COMMAND ${CMAKE_COMMAND} -DELF=${_img} -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM}
-            "-DQEMU=${_qemu_arg}" -DENFORCE=ON
-            -DFLASH_BUDGET=${FMP_FLASH_BUDGET} -DRAM_BUDGET=${FMP_RAM_BUDGET}
-            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fmp_node_image.size.txt
-            -P ${FMP_CORTEX_M_DIR}/cmake/fmp_size_report.cmake)
-  set_tests_properties(cortex_m7.node_image.size PROPERTIES TIMEOUT 300 LABELS "cross;qemu;size;node")
+  fmp_m7_image_tests(cortex_m7.node_image fmp_node_image node "fallback search")
 endif()
 
 # The no-heap check, both ways: a separate small project (tests/cross/no_heap_probe) built
