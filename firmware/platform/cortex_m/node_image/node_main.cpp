@@ -94,8 +94,8 @@ int drain(Answers& out, int& fallbacks) {
   return n;
 }
 
-// Replays every frame; `count_frame(f)` runs the node's work for one frame (so a measurement
-// can wrap it).
+// Replays every frame; step(work) is called once a frame, and must call work() (the node's
+// on_frame and tick), so that a measurement can wrap it.
 template <class Step>
 bool replay(Answers& out, Step&& step) {
   if (node.setup(hil_config()) != fmp::Status::solved) return false;

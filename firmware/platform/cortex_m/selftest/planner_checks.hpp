@@ -155,7 +155,7 @@ void draw_random_task(std::uint64_t& rng, Vec2& s0, Vec2& goal) {
       static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min));
 }
 
-inline void sort_counts(std::uint64_t* v, int n) {  // insertion sort: n <= 64
+inline void sort_counts(std::uint64_t* v, int n) {  // insertion sort: n is at most a few thousand
   for (int i = 1; i < n; ++i)
     for (int j = i; j > 0 && v[j - 1] > v[j]; --j) {
       const std::uint64_t t = v[j];
