@@ -224,6 +224,8 @@ measure_table1() {
   local n=1000
   [ $QUICK -eq 0 ] || n=100
   run table1 "$WORK/table1/evaluate.txt" "$BIN/evaluate" --tasks $n --seed 1 --out "$WORK/table1/eval" --plot off --quiet
+  run table1 "$WORK/table1/evaluate-goal-box.txt" "$BIN/evaluate" --tasks $n --seed 1 --goal-tolerance 0.005,0.01 \
+    --out "$WORK/table1/eval-goal-box" --plot off --quiet
 }
 
 measure_ipopt() {
@@ -591,8 +593,8 @@ def short(n, o, margin):
     return "N%d, %s, %s" % (n, o, "margin" if margin else "no margin")
 
 
-def eval_cells(d, solver="sqp"):
-    s = json.loads(read(os.path.join(d, "eval", "summary.json")))
+def eval_cells(d, solver="sqp", sub="eval"):
+    s = json.loads(read(os.path.join(d, sub, "summary.json")))
     return s, {(c["horizon"], c["objective"], c["margin"]): c for c in s["cells"] if c["solver"] == solver}
 
 
@@ -700,7 +702,40 @@ def sec_table1(d):
                                    if v in c)))
         o.append("- Only `feasible` carries a witness; the other verdicts can be wrong in one direction (a task "
                  "called infeasible may be feasible): `docs/design-notes.md`, \"The ground truth\".")
+    if os.path.exists(os.path.join(d, "eval-goal-box", "summary.json")):
+        o += sec_table1_goal_box(d, cells)
     return "\n".join(o) + "\n"
+
+
+def sec_table1_goal_box(d, exact):
+    s, box = eval_cells(d, sub="eval-goal-box")
+    tol = s.get("goal_tolerance", [0, 0])
+    o = ["", "The goal box, same tasks (`evaluate --goal-tolerance %g,%g`): `GoalMode::box` planners plan to the "
+         "exact goal first and, when that is declared infeasible, to an end within ±%g, ±%g of it "
+         "(`docs/design-notes.md`, \"The goal box\"). Margin cells, exact goal → goal box:\n" %
+         (tol[0], tol[1], tol[0], tol[1]),
+         "| cell | valid % | invalid % | valid ÷ feasible % | closed-loop reached ÷ feasible % | closed-loop fell % "
+         "| closed-loop missed % | median / p99 solve |", "|---|---|---|---|---|---|---|---|"]
+
+    def loop(c, key):
+        L = c.get("closed_loop")
+        return 100.0 * L[key] / max(L["tasks"], 1) if L else float("nan")
+
+    def truth(c, key):
+        g = c.get("ground_truth")
+        return 100.0 * g[key] / max(g["truly_feasible"], 1) if g else float("nan")
+
+    for n, ob in CELLS:
+        e, b = exact[(n, ob, True)], box[(n, ob, True)]
+        o.append("| %s | %.1f → %.1f | %.1f → %.1f | %.1f → %.1f | %.1f → %.1f | %.1f → %.1f | %.1f → %.1f "
+                 "| %s / %s → %s / %s |" %
+                 (short(n, ob, True), e["valid_pct"], b["valid_pct"], e["invalid_pct"], b["invalid_pct"],
+                  truth(e, "valid_and_feasible"), truth(b, "valid_and_feasible"),
+                  truth(e, "reached_and_feasible"), truth(b, "reached_and_feasible"),
+                  loop(e, "fell"), loop(b, "fell"), loop(e, "missed"), loop(b, "missed"),
+                  us(e["solve_ms"]["median"] * 1e3), us(e["solve_ms"]["p99"] * 1e3),
+                  us(b["solve_ms"]["median"] * 1e3), us(b["solve_ms"]["p99"] * 1e3)))
+    return o
 
 
 def sec_ipopt(d):

@@ -2,6 +2,7 @@
 // mistake is a UsageError (exit 64): an unknown option, a repeated one, a value given to a
 // flag, a missing value, more positional arguments than the tool takes.
 #pragma once
+#include <array>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -73,7 +74,21 @@ class Args {
   }
   const std::vector<std::string>& positional() const { return positional_; }
 
- private:
+  // --goal-tolerance DY,DXD (evaluate, plan): both within (0, 1], or a UsageError; (0, 0)
+  // when the option is absent (exact goals).
+  std::array<double, 2> goal_tolerance() const {
+    if (!has("goal-tolerance")) return {0.0, 0.0};
+    const std::string v = str("goal-tolerance", "");
+    const std::size_t comma = v.find(',');
+    if (comma == std::string::npos) throw UsageError("--goal-tolerance must be DY,DXD (e.g. 0.005,0.01)");
+    const std::array<double, 2> t{parse_number("goal-tolerance", v.substr(0, comma)),
+                                  parse_number("goal-tolerance", v.substr(comma + 1))};
+    if (!(t[0] > 0 && t[0] <= 1 && t[1] > 0 && t[1] <= 1))
+      throw UsageError("--goal-tolerance: both entries must be within (0, 1], got '" + v + "'");
+    return t;
+  }
+
+  // A finite number, or a UsageError that names the option.
   static double parse_number(const std::string& name, const std::string& s) {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
@@ -81,6 +96,8 @@ class Args {
       throw UsageError("--" + name + ": '" + s + "' is not a finite number");
     return v;
   }
+
+ private:
   // "-0.5" is a value (e.g. after --alpha), not an option.
   static bool looks_numeric(const std::string& s) {
     char* end = nullptr;

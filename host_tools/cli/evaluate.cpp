@@ -1,7 +1,7 @@
 // evaluate: the planning evaluation of spec §7 (paper Table I) with the true simulator as judge.
 //   evaluate [--tasks T] [--seed S] [--solver sqp|ipopt|both] [--epsilon E] [--threads K]
 //            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--closed-loop on|off]
-//            [--ground-truth on|off] [--quiet]
+//            [--ground-truth on|off] [--goal-tolerance DY,DXD] [--quiet]
 // Writes DIR/table1.md, DIR/tasks.csv, DIR/summary.json and DIR/fig5.png; prints the tables and
 // per-cell solve times (mean, median, 99th percentile). --closed-loop also executes every task
 // hop by hop with a shrinking horizon; --ground-truth decides every task with the simulator
@@ -22,7 +22,8 @@ const char* kUsage =
     "usage: evaluate [--tasks T (1000)] [--seed S (1)] [--solver sqp|ipopt|both (sqp)]\n"
     "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
     "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--ipopt-print-level L]\n"
-    "                [--closed-loop on|off (on)] [--ground-truth on|off (on)] [--quiet]\n"
+    "                [--closed-loop on|off (on)] [--ground-truth on|off (on)]\n"
+    "                [--goal-tolerance DY,DXD (none: exact goals)] [--quiet]\n"
     "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n";
 }
 
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
   return host::run_tool("evaluate", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level",
-                     "closed-loop", "ground-truth"},
+                     "closed-loop", "ground-truth", "goal-tolerance"},
                     {"quiet"});
     eval::EvalConfig cfg;
     cfg.tasks = static_cast<std::size_t>(args.integer("tasks", 1000, 1, 10000000));
@@ -38,6 +39,11 @@ int main(int argc, char** argv) {
     cfg.epsilon = args.number("epsilon", cfg.epsilon);
     if (!(cfg.epsilon >= -1 && cfg.epsilon <= 1)) throw host::UsageError("--epsilon must be within [-1, 1]");
     cfg.threads = static_cast<unsigned>(args.integer("threads", 2, 0, 256));
+    const std::array<double, 2> goal_tolerance = args.goal_tolerance();
+    for (auto& c : cfg.cells) {
+      c.goal_tolerance_y = goal_tolerance[0];
+      c.goal_tolerance_xd = goal_tolerance[1];
+    }
     cfg.ipopt.max_cpu_time = args.number("ipopt-max-cpu", 0);
     cfg.ipopt.print_level = static_cast<int>(args.integer("ipopt-print-level", 0, 0, 12));
     const std::string solver = args.str("solver", "sqp");
@@ -52,6 +58,9 @@ int main(int argc, char** argv) {
     for (auto s : cfg.solvers)
       if (s == eval::SolverKind::ipopt && !eval::ipopt_available())
         throw host::UsageError("this build has no Ipopt (FMP_WITH_IPOPT=OFF or Ipopt not found); use --solver sqp");
+    for (auto s : cfg.solvers)
+      if (s == eval::SolverKind::ipopt && args.has("goal-tolerance"))
+        throw host::UsageError("--goal-tolerance: the Ipopt reference plans to exact goals only; use --solver sqp");
     const std::string loop = args.str("closed-loop", "on");
     if (loop != "on" && loop != "off") throw host::UsageError("--closed-loop must be 'on' or 'off'");
     cfg.closed_loop = loop == "on";

@@ -1,11 +1,13 @@
 // plan: footstep plans for tasks y0,xd0,yg,xdg (CSV on stdin, optional header), one row each.
 //   plan [--horizon N] [--objective state|none] [--margin on|off] [--epsilon E]
 //        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
-//        [--time-budget-us B]
+//        [--time-budget-us B] [--goal-tolerance DY,DXD]
 // --time-budget-us: each solve stops with status time_limit once B us of wall time are spent
 // (solve_us shows the time each took); a0_safe says whether the first action of the plan, a
 // time_limit one included, is in the box with M(s0, a0) >= epsilon. The plans then depend on
 // the machine and its load; without it they are a function of the input only.
+// --goal-tolerance: a goal-box planner (fmp::GoalMode::box): the exact goal first, and when that
+// is declared infeasible a plan ending within +-DY, +-DXD of it; goal_relaxed says which.
 #include <iostream>
 
 #include "cli/args.hpp"
@@ -29,6 +31,9 @@ int run(const host::Args& args, int horizon, unsigned threads) {
   if (hess != "exact" && hess != "bfgs") throw host::UsageError("--hessian must be 'exact' or 'bfgs'");
   s.sqp.hessian = hess == "exact" ? SqpHessian::exact : SqpHessian::bfgs;
   s.sqp.time_budget_us = static_cast<std::uint64_t>(args.integer("time-budget-us", 0, 0, 100000000L));
+  const std::array<double, 2> goal_tolerance = args.goal_tolerance();
+  s.goal_tolerance_y = Scalar(goal_tolerance[0]);
+  s.goal_tolerance_xd = Scalar(goal_tolerance[1]);
   if (validate(s) != Status::solved) throw host::UsageError("invalid settings (is --epsilon within [-1, 1]?)");
   return host::run_csv_filter(std::cin, std::cout, std::cerr, "plan", {"y0", "xd0", "yg", "xdg"},
                               host::plan_csv_header(horizon),
@@ -41,13 +46,13 @@ int run(const host::Args& args, int horizon, unsigned threads) {
 const char* kUsage =
     "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
     "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
-    "            [--time-budget-us B] < tasks.csv\n"
+    "            [--time-budget-us B] [--goal-tolerance DY,DXD] < tasks.csv\n"
     "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row.\n";
 
 int main(int argc, char** argv) {
   return host::run_tool("plan", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads",
-                                    "time-budget-us"});
+                                    "time-budget-us", "goal-tolerance"});
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));
     const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
     const std::string prec = args.str("precision", "double");

@@ -75,6 +75,8 @@ PlannerSettings<double> cell_settings(const Cell& c, double epsilon) {
   s.margin_constraints = c.margin;
   s.epsilon = epsilon;
   s.objective = c.objective;
+  s.goal_tolerance_y = c.goal_tolerance_y;
+  s.goal_tolerance_xd = c.goal_tolerance_xd;
   return s;
 }
 

@@ -41,6 +41,9 @@ struct Cell {
   int horizon = 3;
   PlannerObjective objective = PlannerObjective::state;
   bool margin = true;
+  // Both > 0: the SQP plans to a goal box (GoalMode::box, PlannerSettings::goal_tolerance_y,
+  // _xd); 0: to the exact goal. Not part of the cell's name: a run uses one for all cells.
+  double goal_tolerance_y = 0, goal_tolerance_xd = 0;
 };
 // Table I's eight cells, in the paper's order: N = 3 then 4; state objective then none;
 // margin then no margin.

@@ -106,8 +106,13 @@ std::string ground_truth_markdown(const EvalRun& run) {
 
 std::string tables_markdown(const EvalRun& run) {
   std::ostringstream os;
+  const Cell first = run.config.cells.empty() ? Cell{} : run.config.cells.front();
   os << "# Table I: footstep planning on " << run.tasks.size() << " random tasks (seed " << run.config.seed
-     << ", epsilon " << run.config.epsilon << ")\n\n";
+     << ", epsilon " << run.config.epsilon;
+  if (first.goal_tolerance_y > 0)
+    os << ", goal box +-" << first.goal_tolerance_y << ", +-" << first.goal_tolerance_xd
+       << " after an exact-goal infeasibility";
+  os << ")\n\n";
   os << "Tasks: s_0 and s_goal uniform in the state box (spec §7). Outcomes judged by the true simulator: "
         "declared infeasible = solver status is not success; invalid = success but a planned pair (s_n, a_n) "
         "fails in the simulator; valid = otherwise. Solve times are wall-clock on this machine ("
@@ -185,6 +190,9 @@ void write_summary_json(const EvalRun& run, const std::string& path) {
   j["tasks"] = run.tasks.size();
   j["seed"] = run.config.seed;
   j["epsilon"] = run.config.epsilon;
+  // GoalMode::box planners (the SQP's cells): [dy, dxd]; [0, 0] is the exact goal.
+  const Cell first = run.config.cells.empty() ? Cell{} : run.config.cells.front();
+  j["goal_tolerance"] = {first.goal_tolerance_y, first.goal_tolerance_xd};
   j["threads"] = run.config.threads;
   j["wall_seconds"] = run.wall_seconds;
   j["goal_error"] = "H-norm sqrt(6.25 dy^2 + 0.25 dxd^2) of the open-loop replay's s_N - goal";

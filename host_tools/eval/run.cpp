@@ -235,6 +235,11 @@ EvalRun run_evaluation(const EvalConfig& config, const std::vector<Task>& tasks)
   for (SolverKind s : config.solvers)
     if (s == SolverKind::ipopt && !ipopt_available())
       throw std::runtime_error("the Ipopt solver is not available in this build");
+  for (SolverKind s : config.solvers)
+    for (const Cell& c : config.cells)
+      if (s == SolverKind::ipopt && (c.goal_tolerance_y > 0 || c.goal_tolerance_xd > 0))
+        throw std::runtime_error("the Ipopt reference plans to exact goals only (cell " + cell_name(c) +
+                                 " has a goal tolerance)");
   EvalRun run;
   run.config = config;
   run.config.tasks = tasks.size();

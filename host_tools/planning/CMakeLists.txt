@@ -1,4 +1,4 @@
-add_library(fmp_planning planning.cpp)
+add_library(fmp_planning planning.cpp planning_goal_box.cpp)
 add_library(fmp::planning ALIAS fmp_planning)
 target_include_directories(fmp_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(fmp_planning PUBLIC fmp::firmware fmp::common PRIVATE fmp::planner_instances)

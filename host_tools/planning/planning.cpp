@@ -4,36 +4,16 @@
 
 #include "common/csv.hpp"
 #include "fmp/planner_instances.hpp"
+#include "planning/plan_one.hpp"
 
 namespace fmp::host {
 
-namespace {
-template <typename Scalar, int N>
-PlanRecord plan_n(const PlannerSettings<Scalar>& settings, double y0, double xd0, double yg, double xdg,
-                  bool warm) {
-  // One planner per thread and horizon: the planner holds the SQP workspace (and the warm
-  // start), and is far too large for a stack frame.
-  thread_local std::unique_ptr<FootstepPlanner<Scalar, N>> planner;
-  if (!planner) planner = std::make_unique<FootstepPlanner<Scalar, N>>();
-  Plan<Scalar, N> out;
-  const Status s = planner->setup(settings);
-  if (s != Status::solved) {
-    out.status = s;
-    return to_record(out);
-  }
-  const typename FootstepPlanner<Scalar, N>::Vec2 s0{Scalar(y0), Scalar(xd0)}, g{Scalar(yg), Scalar(xdg)};
-  // The status is also in out.status, which to_record reports.
-  if (warm)
-    static_cast<void>(planner->replan(s0, g, out, SteadyClock{}));
-  else
-    static_cast<void>(planner->plan(s0, g, out, SteadyClock{}));
-  return to_record(out);
-}
-}  // namespace
 
 template <typename Scalar>
 PlanRecord plan_task(int horizon, const PlannerSettings<Scalar>& settings, double y0, double xd0, double yg,
                      double xdg, bool warm) {
+  if (settings.goal_tolerance_y > Scalar(0) || settings.goal_tolerance_xd > Scalar(0))
+    return plan_task_goal_box(horizon, settings, y0, xd0, yg, xdg, warm);
   switch (horizon) {
     case 1: return plan_n<Scalar, 1>(settings, y0, xd0, yg, xdg, warm);
     case 2: return plan_n<Scalar, 2>(settings, y0, xd0, yg, xdg, warm);
@@ -53,7 +33,7 @@ std::string plan_csv_header(int horizon) {
     h += ",a" + std::to_string(n) + "_alpha,a" + std::to_string(n) + "_dL";
     h += ",s" + std::to_string(n + 1) + "_y,s" + std::to_string(n + 1) + "_xd";
   }
-  return h + ",a0_safe";  // last, so that the columns before it keep their places
+  return h + ",a0_safe,goal_relaxed";  // last, so that the columns before them keep their places
 }
 
 std::string plan_csv_row(const PlanRecord& r) {
@@ -63,7 +43,7 @@ std::string plan_csv_row(const PlanRecord& r) {
     s += ',' + format_double(r.alpha[n]) + ',' + format_double(r.dL[n]);
     s += ',' + format_double(r.y[n + 1]) + ',' + format_double(r.xd[n + 1]);
   }
-  return s + (r.first_action_safe ? ",1" : ",0");
+  return s + (r.first_action_safe ? ",1" : ",0") + (r.goal_relaxed ? ",1" : ",0");
 }
 
 }  // namespace fmp::host

@@ -32,6 +32,7 @@ struct PlanRecord {
   int iterations = 0;
   std::uint64_t solve_us = 0;
   bool first_action_safe = false;     // Plan::first_action_safe
+  bool goal_relaxed = false;          // Plan::goal_relaxed
 };
 
 template <typename Scalar, int N>
@@ -55,14 +56,20 @@ PlanRecord to_record(const Plan<Scalar, N>& p) {
   r.iterations = p.iterations;
   r.solve_us = p.solve_us;
   r.first_action_safe = p.first_action_safe;
+  r.goal_relaxed = p.goal_relaxed;
   return r;
 }
 
 // Plans one task with a per-thread planner of horizon N (1..kMaxHorizon) and Scalar.
-// `warm` replans from the thread's previous solution (receding horizon).
+// `warm` replans from the thread's previous solution (receding horizon). Settings with a goal
+// tolerance (PlannerSettings::goal_tolerance_y, _xd) are planned by a GoalMode::box planner.
 template <typename Scalar>
 PlanRecord plan_task(int horizon, const PlannerSettings<Scalar>& settings, double y0, double xd0, double yg,
                      double xdg, bool warm = false);
+// The same with a GoalMode::box planner whatever the settings (plan_task's dispatch target).
+template <typename Scalar>
+PlanRecord plan_task_goal_box(int horizon, const PlannerSettings<Scalar>& settings, double y0, double xd0,
+                              double yg, double xdg, bool warm = false);
 
 // Header and row of the `plan` tool's CSV.
 std::string plan_csv_header(int horizon);

@@ -9,6 +9,7 @@ rows of the table: success, a bad data row (after every earlier row has been wri
 unreadable or malformed input file (66), a failed job (2). Exit 70 (internal error) cannot be
 provoked from outside; tests/cli/test_tool.cpp checks it on run_tool itself.
 """
+import json
 import os
 import subprocess
 import sys
@@ -147,6 +148,23 @@ class Specific(unittest.TestCase):
         self.assertIn(cols["a0_safe"], ("0", "1"), r.stdout)
         r = run(["--time-budget-us", "-5"], stdin="1.05,0.3,1.08,0.6\n")
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        # A goal just out of the exact planner's reach (Table I task 176, seed 1): infeasible
+        # exactly, planned within the goal box with --goal-tolerance.
+        task = "y0,xd0,yg,xdg\n1.1380457034814966,-0.3777317264463762,0.88765671538233659,-0.15170260918371481\n"
+        base = ["--horizon", "3", "--objective", "none"]
+        for extra, status, relaxed in (([], "infeasible", "0"), (["--goal-tolerance", "0.005,0.01"], "solved", "1")):
+            r = run(base + extra, stdin=task)
+            self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+            header, row = r.stdout.splitlines()[:2]
+            cols = dict(zip(header.split(","), row.split(",")))
+            self.assertEqual((cols["status"], cols["goal_relaxed"]), (status, relaxed), r.stdout)
+            if relaxed == "1":
+                self.assertLessEqual(abs(float(cols["s3_y"]) - 0.88765671538233659), 0.005 + 1e-9)
+                self.assertLessEqual(abs(float(cols["s3_xd"]) + 0.15170260918371481), 0.01 + 1e-9)
+        for bad in ("0.005", "0,0.01", "0.005,-1", "x,0.01", "0.005,2"):
+            r = run(["--goal-tolerance", bad], stdin=task)
+            self.assertEqual(r.returncode, EXIT_USAGE, (bad, r.stderr))
+            self.assertIn("--goal-tolerance", r.stderr)
 
     def rows_feasibility(self):
         self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,1.08,\n")
@@ -199,6 +217,15 @@ class Specific(unittest.TestCase):
         self.assertEqual(r.returncode, EXIT_OK, r.stderr)
         self.assertTrue(os.path.exists(os.path.join(out, "table1.md")))
         r = run(["--solver", "cplex"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        r = run(["--tasks", "1", "--plot", "off", "--quiet", "--threads", "1", "--out", out,
+                 "--goal-tolerance", "0.005,0.01"])
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        with open(os.path.join(out, "summary.json")) as f:
+            self.assertEqual(json.load(f)["goal_tolerance"], [0.005, 0.01])
+        r = run(["--goal-tolerance", "0.005,0.01", "--solver", "ipopt"])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        r = run(["--goal-tolerance", "0.005"])
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
         r = run(["--tasks", "1", "--quiet", "--out", "/proc/fmp_no_such_dir"])
         self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)

@@ -1,4 +1,4 @@
-fmp_add_test(test_planner SOURCES test_planner.cpp test_planner_properties.cpp LIBS fmp::planner_instances)
+fmp_add_test(test_planner SOURCES test_planner.cpp test_planner_properties.cpp test_goal_box.cpp LIBS fmp::planner_instances)
 # Overrides the global allocation functions: its own executable. Not in the sanitizer build:
 # the sanitizer owns malloc there (clang's ASan aborts at start-up when a program interposes
 # it through dlsym), and the no-heap guarantee is shown by this test in the other host builds,

@@ -18,6 +18,7 @@ struct TickClock {
   std::uint64_t now_us() const { return t += step; }
 };
 
+// The plan ends at the goal, or within s.goal_tolerance_y, _xd of it when those are set.
 template <typename Scalar, int N>
 void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, const Eigen::Matrix<Scalar, 2, 1>& s0,
                 const Eigen::Matrix<Scalar, 2, 1>& goal, Scalar tol) {
@@ -25,7 +26,8 @@ void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, cons
   Mlp<Scalar, models::FailureMarginModel> M;
   using Box = HopperBox<Scalar>;
   REQUIRE(p.states.col(0).isApprox(s0));
-  CHECK((p.states.col(N) - goal).cwiseAbs().maxCoeff() <= tol);
+  CHECK(std::fabs(p.states(0, N) - goal(0)) <= s.goal_tolerance_y + tol);
+  CHECK(std::fabs(p.states(1, N) - goal(1)) <= s.goal_tolerance_xd + tol);
   for (int n = 0; n < N; ++n) {
     typename Mlp<Scalar, models::ReturnMapModel>::Input in;
     in << p.states(0, n), p.states(1, n), p.actions(0, n), p.actions(1, n);

@@ -2,9 +2,11 @@
 //
 //   variables  x = [a_0, s_1, a_1, s_2, ..., s_{N-1}, a_{N-1}]  (a = (alpha, dL), s = (y, xd))
 //   dynamics   P_{y,xd}(s_n, a_n) - s_{n+1} = 0,   n = 0..N-1     (learned return map P)
-//   goal       s_N = s_goal: s_N is not a variable but the goal itself, so the last dynamics
-//              row is P_{y,xd}(s_{N-1}, a_{N-1}) - s_goal = 0 (the same problem with two
-//              variables and two equalities fewer; the goal holds exactly at every iterate)
+//   goal       GoalMode::exact (the default): s_N = s_goal. s_N is not a variable but the goal
+//              itself, so the last dynamics row is P_{y,xd}(s_{N-1}, a_{N-1}) - s_goal = 0 (the
+//              same problem with two variables and two equalities fewer).
+//              GoalMode::box: s_N is a variable in the goal box |s_N - s_goal| <= tolerance
+//              (PlannerSettings::goal_tolerance), intersected with the state box
 //   margin     M(s_n, a_n) - eps >= 0,             n = 0..N-1     (learned failure margin; off-able)
 //   boxes      s_1..s_N in the state box, a_n in the action box
 //   objective  none, or sum_n (s_n - s_{n+1})' H (s_n - s_{n+1}),  H = diag(6.25, 0.25)
@@ -53,6 +55,10 @@ struct HopperBox {
 
 enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
 
+// How the plan's last apex s_N meets the goal: exactly, or anywhere in a box around it (a
+// compile-time choice, because it changes the NLP's size).
+enum class GoalMode : std::uint8_t { exact = 0, box = 1 };
+
 namespace planner_detail {
 // A margin model's calibrated threshold (its header's planner_epsilon), or 0.01 for a model
 // exported without one.
@@ -89,6 +95,16 @@ struct PlannerSettings {
   // Iteration cap of a warm replan (at most sqp.max_iter); one that does not solve within it,
   // or is declared infeasible, is solved again from the cold guess.
   int replan_max_iter = 20;
+  // GoalMode::box planners only (which require both entries > 0; exact planners require 0):
+  // the plan's last apex may end anywhere within goal +- goal_tolerance (y, xd). A task whose
+  // goal is reachable only approximately is then planned rather than declared infeasible.
+  Scalar goal_tolerance_y = Scalar(0), goal_tolerance_xd = Scalar(0);
+  // GoalMode::box: plan to the exact goal first, and to the box only when that is declared
+  // infeasible (not when the pre-check finds no safe first action: the box cannot help then).
+  // A box plan ends at the box's edge nearest to what is reachable, where the return map's
+  // error then lands the true apex outside it about half the time; the exact goal first keeps
+  // that to the tasks that need it.
+  bool exact_goal_first = true;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
@@ -112,6 +128,8 @@ Status validate(const PlannerSettings<Scalar>& s) {
   if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
   if (!(s.precheck_slack == s.precheck_slack)) return Status::bad_settings;  // NaN
   if (s.restart_max_iter < 1 || s.replan_max_iter < 1) return Status::bad_settings;
+  if (!(s.goal_tolerance_y >= Scalar(0) && s.goal_tolerance_y <= Scalar(1))) return Status::bad_settings;
+  if (!(s.goal_tolerance_xd >= Scalar(0) && s.goal_tolerance_xd <= Scalar(1))) return Status::bad_settings;
   return validate(s.sqp);
 }
 
@@ -133,16 +151,20 @@ struct Plan {
   // >= epsilon. Set for every status: with time_limit the plan is the last accepted iterate
   // (an anytime result), and this says whether its first action may be used.
   bool first_action_safe = false;
+  // GoalMode::box: the plan's last attempt planned to the goal box rather than to the goal
+  // (its end is states.col(N)).
+  bool goal_relaxed = false;
 };
 
 // The NLP in the SQP's problem concept (fmp/sqp/types.hpp).
-template <typename S, int N, class PModel, class MModel>
+template <typename S, int N, class PModel, class MModel, GoalMode Goal = GoalMode::exact>
 struct FootstepNlp {
   static_assert(N >= 1, "horizon must be at least one step");
   static_assert(PModel::inputs == 4 && PModel::outputs == 3, "P maps (y, xd, alpha, dL) to (dx, y', xd')");
   static_assert(MModel::inputs == 4 && MModel::outputs == 1, "M maps (y, xd, alpha, dL) to a margin");
   using Scalar = S;
-  static constexpr int NX = 4 * N - 2, NE = 2 * N, NI = N;
+  static constexpr bool goal_box = Goal == GoalMode::box;
+  static constexpr int NX = 4 * N - 2 + (goal_box ? 2 : 0), NE = 2 * N, NI = N;
   using Vec = Eigen::Matrix<S, NX, 1>;
   using Vec2 = Eigen::Matrix<S, 2, 1>;
   using Box = HopperBox<S>;
@@ -154,9 +176,13 @@ struct FootstepNlp {
   S epsilon = S(planner_detail::DefaultEpsilon<MModel>::value);  // setup() sets PlannerSettings::epsilon
   PlannerObjective objective = PlannerObjective::state;
   S hessian_floor = S(1e-3);  // smallest curvature the exact-Hessian model keeps (scaled units)
+  Vec2 goal_tolerance = Vec2::Zero();  // GoalMode::box: s_N within goal +- goal_tolerance
 
   static constexpr int action_index(int n) { return 4 * n; }     // a_n
-  static constexpr int state_index(int n) { return 4 * n - 2; }  // s_n, 1 <= n <= N - 1
+  // s_n, 1 <= n <= N - 1, and n = N with GoalMode::box
+  static constexpr int state_index(int n) { return 4 * n - 2; }
+  // Whether s_n is a variable (s_0 is data; so is s_N = goal with GoalMode::exact).
+  static constexpr bool state_is_variable(int n) { return n > 0 && (n < N || goal_box); }
 
   // The SQP works on scaled variables u in [-1, 1]^NX, x = center + radius .* u: every
   // variable then spans the same range, which keeps the quasi-Newton Hessian and the QPs
@@ -166,7 +192,7 @@ struct FootstepNlp {
     for (int n = 0; n < N; ++n) {
       c.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_min + Box::alpha_max),
           S(0.5) * (Box::dL_min + Box::dL_max);
-      if (n + 1 < N)
+      if (state_is_variable(n + 1))
         c.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_min + Box::y_max),
             S(0.5) * (Box::xd_min + Box::xd_max);
     }
@@ -177,7 +203,7 @@ struct FootstepNlp {
     for (int n = 0; n < N; ++n) {
       r.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_max - Box::alpha_min),
           S(0.5) * (Box::dL_max - Box::dL_min);
-      if (n + 1 < N)
+      if (state_is_variable(n + 1))
         r.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_max - Box::y_min),
             S(0.5) * (Box::xd_max - Box::xd_min);
     }
@@ -189,10 +215,21 @@ struct FootstepNlp {
   void bounds(Vec& ul, Vec& uu) const {
     ul.setConstant(S(-1));
     uu.setConstant(S(1));
+    if constexpr (goal_box) {
+      // s_N keeps the state box's scaling; its bounds are the goal box within the state box.
+      const Vec2 lo = (goal - goal_tolerance).cwiseMax(Vec2(Box::y_min, Box::xd_min));
+      const Vec2 hi = (goal + goal_tolerance).cwiseMin(Vec2(Box::y_max, Box::xd_max));
+      const int k = state_index(N);
+      const Vec c = center(), r = radius();
+      for (int i = 0; i < 2; ++i) {
+        ul(k + i) = (lo(i) - c(k + i)) / r(k + i);
+        uu(k + i) = (hi(i) - c(k + i)) / r(k + i);
+      }
+    }
   }
-  // s_n of a plan x: s_0 and s_N = goal are data, the others are variables.
+  // s_n of a plan x: s_0 is data, and so is s_N = goal with GoalMode::exact.
   Vec2 state(const Vec& x, int n) const {
-    return n == 0 ? s0 : n == N ? goal : Vec2(x.template segment<2>(state_index(n)));
+    return n == 0 ? s0 : !state_is_variable(n) ? goal : Vec2(x.template segment<2>(state_index(n)));
   }
 
   using Eval = NlpEvaluation<S, NX, NE, NI>;
@@ -326,7 +363,8 @@ struct FootstepNlp {
       if (derivatives) {
         if (n > 0) e.JE.template block<2, 2>(2 * n, state_index(n)) = Jp.template block<2, 2>(1, 0);
         e.JE.template block<2, 2>(2 * n, action_index(n)) = Jp.template block<2, 2>(1, 2);
-        if (n + 1 < N) e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
+        if (state_is_variable(n + 1))
+          e.JE.template block<2, 2>(2 * n, state_index(n + 1)) = -Eigen::Matrix<S, 2, 2>::Identity();
       }
       if (curvature) {
         if (p_curvature) W = Hp;
@@ -360,7 +398,7 @@ struct FootstepNlp {
         e.f += d.dot(Hd);
         if (derivatives) {
           if (n > 0) e.grad.template segment<2>(state_index(n)) += S(2) * Hd;
-          if (n + 1 < N) e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
+          if (state_is_variable(n + 1)) e.grad.template segment<2>(state_index(n + 1)) -= S(2) * Hd;
         }
       }
       if constexpr (curvature) {
@@ -398,16 +436,22 @@ struct FootstepNlp {
     return true;
   }
 
-  // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0, s_N are data.
+  // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0 is data, and so
+  // is s_N with GoalMode::exact. With GoalMode::box, s_N enters no net: its curvature is the
+  // objective's plus the floor, which keeps H positive definite without an objective.
   void add_objective_curvature(const Vec& r, Hess& H) const {
+    if constexpr (goal_box) {
+      H(state_index(N), state_index(N)) += hessian_floor;
+      H(state_index(N) + 1, state_index(N) + 1) += hessian_floor;
+    }
     if (objective != PlannerObjective::state) return;
     const S q[2] = {S(6.25), S(0.25)};
     for (int n = 0; n < N; ++n) {
       for (int c = 0; c < 2; ++c) {
         const int i = state_index(n) + c, j = state_index(n + 1) + c;
-        if (n + 1 < N) H(j, j) += S(2) * q[c] * r(j) * r(j);
+        if (state_is_variable(n + 1)) H(j, j) += S(2) * q[c] * r(j) * r(j);
         if (n > 0) H(i, i) += S(2) * q[c] * r(i) * r(i);
-        if (n > 0 && n + 1 < N) {
+        if (n > 0 && state_is_variable(n + 1)) {
           H(i, j) -= S(2) * q[c] * r(i) * r(j);
           H(j, i) -= S(2) * q[c] * r(i) * r(j);
         }
@@ -418,19 +462,25 @@ struct FootstepNlp {
 
 // The planner: set up once, plan many times. All mutable state lives in this object.
 template <typename Scalar, int N, class PModel = models::ReturnMapModel,
-          class MModel = models::FailureMarginModel>
+          class MModel = models::FailureMarginModel, GoalMode Goal = GoalMode::exact>
 class FootstepPlanner {
  public:
-  using Nlp = FootstepNlp<Scalar, N, PModel, MModel>;
+  using Nlp = FootstepNlp<Scalar, N, PModel, MModel, Goal>;
   using Solver = SqpSolver<Nlp>;
   using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
   using PlanType = Plan<Scalar, N>;
   using Box = HopperBox<Scalar>;
   static constexpr int horizon = N;
+  static constexpr GoalMode goal_mode = Goal;
 
   Status setup(const PlannerSettings<Scalar>& settings) {
     const Status s = validate(settings);
     if (s != Status::solved) return s;
+    // A tolerance means a goal box: an exact planner given one (or a box planner none) would
+    // silently plan something other than what was asked.
+    const bool has_tolerance = settings.goal_tolerance_y > Scalar(0) || settings.goal_tolerance_xd > Scalar(0);
+    const bool full_tolerance = settings.goal_tolerance_y > Scalar(0) && settings.goal_tolerance_xd > Scalar(0);
+    if (Nlp::goal_box ? !full_tolerance : has_tolerance) return Status::bad_settings;
     settings_ = settings;
     nlp_.margin_on = settings.margin_constraints;
     nlp_.epsilon = settings.epsilon;
@@ -467,7 +517,7 @@ class FootstepPlanner {
       const Scalar alpha = clamp(Scalar(0.38) * Scalar(0.5) * (prev(1) + next(1)), Box::alpha_min, Box::alpha_max);
       const Scalar dL = clamp(Scalar(0.034) + Scalar(0.5) * (next(0) - prev(0)), Box::dL_min, Box::dL_max);
       x.template segment<2>(Nlp::action_index(n)) << alpha, dL;
-      if (n + 1 < N) x.template segment<2>(Nlp::state_index(n + 1)) = next;
+      if (Nlp::state_is_variable(n + 1)) x.template segment<2>(Nlp::state_index(n + 1)) = next;  // s_N: the goal
       prev = next;
     }
     return x;
@@ -623,13 +673,17 @@ class FootstepPlanner {
   typename Solver::Result result_{};
   bool ready_ = false;
   bool has_previous_ = false;
+  bool precheck_verdict_ = false;  // the last attempt's verdict came from the first-step pre-check
   std::uint64_t evaluation_us_ = 0;  // the last budgeted solve's evaluation of the derivatives
 };
 
-template <typename Scalar, int N, class PModel, class MModel>
-Status FootstepPlanner<Scalar, N, PModel, MModel>::run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out,
+template <typename Scalar, int N, class PModel, class MModel, GoalMode Goal>
+Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::run(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out,
                                                       const ClockRef& clock) {
   const std::uint64_t t0 = clock.now_us();
+  const Vec2 tolerance(settings_.goal_tolerance_y, settings_.goal_tolerance_xd);
+  const bool exact_first = Nlp::goal_box && settings_.exact_goal_first;
+  nlp_.goal_tolerance = exact_first ? Vec2::Zero() : tolerance;  // zero: the box is the goal
   Status st = attempt(s0, goal, warm, out, clock, t0);
   // A warm start that fails (an iteration cap of its own, or a verdict of infeasible) is
   // no verdict on the task: the shifted plan can be a poor guess for it. Solve it cold, in
@@ -642,14 +696,25 @@ Status FootstepPlanner<Scalar, N, PModel, MModel>::run(const Vec2& s0, const Vec
       out.iterations += warm_iterations;
     }
   }
+  if (exact_first && st == Status::infeasible && !precheck_verdict_) {
+    const int exact_iterations = out.iterations;
+    const std::uint64_t budget = settings_.sqp.time_budget_us;
+    if (budget == 0 || clock.now_us() - t0 < budget) {
+      nlp_.goal_tolerance = tolerance;
+      st = attempt(s0, goal, false, out, clock, t0);
+      out.iterations += exact_iterations;
+    }
+  }
+  out.goal_relaxed = nlp_.goal_tolerance.maxCoeff() > Scalar(0);
   return st;
 }
 
-template <typename Scalar, int N, class PModel, class MModel>
-Status FootstepPlanner<Scalar, N, PModel, MModel>::attempt(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out,
+template <typename Scalar, int N, class PModel, class MModel, GoalMode Goal>
+Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0, const Vec2& goal, bool warm, PlanType& out,
                                                           const ClockRef& clock, std::uint64_t t0) {
   out = PlanType{};
   out.states.col(0) = s0;
+  precheck_verdict_ = false;
   if (!ready_) return out.status = Status::bad_settings;
   if (!s0.allFinite() || !goal.allFinite() || !Box::contains_state(s0(0), s0(1)) ||
       !Box::contains_state(goal(0), goal(1))) {
@@ -668,7 +733,7 @@ Status FootstepPlanner<Scalar, N, PModel, MModel>::attempt(const Vec2& s0, const
   nlp_.goal = goal;
   typename Solver::Start start;
   if (warm && !shift) {
-    start = Solver::Start::from(result_);  // the goal is data: nothing to move
+    start = Solver::Start::from(result_);  // the SQP projects s_N onto a moved goal box
   } else if (warm) {
     start = Solver::Start::from(result_);
     // Shift by one step: (a_n, s_{n+1}) <- (a_{n+1}, s_{n+2}). The new last step repeats the
@@ -712,7 +777,10 @@ Status FootstepPlanner<Scalar, N, PModel, MModel>::attempt(const Vec2& s0, const
       a0 = first_step_search(s0, best, deadline, late);
       have_a0 = true;
       if (late) return out_of_time(start, out, clock, t0);
-      if (best < threshold) return declare_infeasible(s0, goal, a0, out, clock, t0);
+      if (best < threshold) {
+        precheck_verdict_ = true;
+        return declare_infeasible(s0, goal, a0, out, clock, t0);
+      }
     }
   }
   SqpSettings<Scalar> first = settings_.sqp;
