@@ -31,9 +31,9 @@ NodeConfig<Scalar> base_config() {
   return c;
 }
 
-template <typename Scalar, int N = 3>
+template <typename Scalar, int N = 3, GoalMode Goal = GoalMode::exact>
 struct Rig {
-  using Node = PlannerNode<Scalar, N>;
+  using Node = PlannerNode<Scalar, N, models::ReturnMapModel, models::FailureMarginModel, Goal>;
   std::unique_ptr<Node> node = std::make_unique<Node>();
   ManualClock clock;
   TxChannel<ApexState> tx_apex;
@@ -604,6 +604,51 @@ TEST_CASE("node: heartbeats are periodic and report the state", "[node]") {
     ++hb;
   }
   CHECK(hb == 3);  // t = 0, 100, 200 ms of 0..225 ms
+}
+
+TEST_CASE("node: a goal-box node plans near-miss goals that the exact node answers with a fallback", "[node]") {
+  // Tasks of `evaluate --tasks 1000 --seed 1` (ids 176, 570, 594, 633, 650; the same as
+  // tests/planner/test_goal_box.cpp) that the exact N = 3 planner without objective declares
+  // infeasible, and that the true simulator can do to within |dy| <= 0.01, |dxd| <= 0.02.
+  const double tasks[][4] = {
+      {1.1380457034814966, -0.3777317264463762, 0.88765671538233659, -0.15170260918371481},
+      {1.0571511285448167, -0.83153741675460191, 0.91539651415396361, 0.77034770966561616},
+      {1.1903665113832023, -0.85934453962389212, 0.9145250306702174, -0.018473596357310829},
+      {0.92386138797404516, 0.68922875953414531, 0.98390266066395538, -0.8413154872919546},
+      {0.9734090309092619, 0.67706258509791395, 0.85954201689282206, 0.35981186997347736}};
+  NodeConfig<double> exact_cfg = base_config<double>();
+  exact_cfg.planner.objective = PlannerObjective::none;
+  NodeConfig<double> box_cfg = exact_cfg;
+  box_cfg.planner.goal_tolerance_y = 0.005;
+  box_cfg.planner.goal_tolerance_xd = 0.01;
+  {  // each node refuses the other's settings
+    auto exact_node = std::make_unique<PlannerNode<double, 3>>();
+    CHECK(exact_node->setup(box_cfg) == Status::bad_settings);
+    auto box_node = std::make_unique<Rig<double, 3, GoalMode::box>::Node>();
+    CHECK(box_node->setup(exact_cfg) == Status::bad_settings);
+  }
+  int relaxed = 0;
+  for (const auto& t : tasks) {
+    CAPTURE(t[0], t[1], t[2], t[3]);
+    Rig<double, 3> exact(exact_cfg);
+    Rig<double, 3, GoalMode::box> box(box_cfg);
+    exact.goal(t[2], t[3]);
+    box.goal(t[2], t[3]);
+    exact.apex(1, t[0], t[1]);
+    box.apex(1, t[0], t[1]);
+    const auto [ea, es] = exact.answer();
+    const auto [ba, bs] = box.answer();
+    if (ea.source == ActionSource::plan) continue;  // the bus's quantisation moved the task
+    CHECK(es.status == Status::infeasible);
+    REQUIRE(ba.source == ActionSource::plan);
+    CHECK(bs.status == Status::solved);
+    CHECK(box.node->last_plan().goal_relaxed);
+    // Independent check: the true simulator accepts the first action at the sent state.
+    CHECK(simulate(box.node->last_decision().state(0), box.node->last_decision().state(1), ba.alpha, ba.delta_l) ==
+          sim::StepStatus::valid);
+    ++relaxed;
+  }
+  CHECK(relaxed >= 3);
 }
 
 TEST_CASE("node: bad settings are refused with a status", "[node]") {

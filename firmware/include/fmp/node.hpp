@@ -211,13 +211,15 @@ struct FixedClock {
 };
 }  // namespace node_detail
 
+// Goal = GoalMode::box: the planner plans to the goal box of NodeConfig::planner's
+// goal_tolerance_y, _xd when the exact goal is declared infeasible (FootstepPlanner).
 template <typename Scalar, int N, class PModel = models::ReturnMapModel,
-          class MModel = models::FailureMarginModel>
+          class MModel = models::FailureMarginModel, GoalMode Goal = GoalMode::exact>
 class PlannerNode {
   static_assert(N >= 1 && N <= 15, "GoalCommand.Horizon (4 bits, 0 = the node's) must be able to name N");
 
  public:
-  using Planner = FootstepPlanner<Scalar, N, PModel, MModel>;
+  using Planner = FootstepPlanner<Scalar, N, PModel, MModel, Goal>;
   using PlanType = Plan<Scalar, N>;
   using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
   using Box = HopperBox<Scalar>;
