@@ -34,6 +34,8 @@ int run(const host::Args& args, int horizon, unsigned threads) {
   const std::array<double, 2> goal_tolerance = args.goal_tolerance();
   s.goal_tolerance_y = Scalar(goal_tolerance[0]);
   s.goal_tolerance_xd = Scalar(goal_tolerance[1]);
+  if (goal_tolerance[0] > 0 && sizeof(Scalar) < sizeof(double))
+    throw host::UsageError("--goal-tolerance: goal-box planning here is double only (no --precision float)");
   if (validate(s) != Status::solved) throw host::UsageError("invalid settings (is --epsilon within [-1, 1]?)");
   return host::run_csv_filter(std::cin, std::cout, std::cerr, "plan", {"y0", "xd0", "yg", "xdg"},
                               host::plan_csv_header(horizon),

@@ -67,9 +67,13 @@ template <typename Scalar>
 PlanRecord plan_task(int horizon, const PlannerSettings<Scalar>& settings, double y0, double xd0, double yg,
                      double xdg, bool warm = false);
 // The same with a GoalMode::box planner whatever the settings (plan_task's dispatch target).
+// Double only: the float version throws std::invalid_argument.
 template <typename Scalar>
 PlanRecord plan_task_goal_box(int horizon, const PlannerSettings<Scalar>& settings, double y0, double xd0,
                               double yg, double xdg, bool warm = false);
+template <>
+PlanRecord plan_task_goal_box<float>(int horizon, const PlannerSettings<float>& settings, double y0, double xd0,
+                                     double yg, double xdg, bool warm);
 
 // Header and row of the `plan` tool's CSV.
 std::string plan_csv_header(int horizon);

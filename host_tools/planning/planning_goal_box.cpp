@@ -1,5 +1,7 @@
 // The GoalMode::box planners of plan_task, in a unit of their own (they are compiled here,
-// not in fmp::planner_instances, which holds the firmware's default planners).
+// not in fmp::planner_instances, which holds the firmware's default planners). Double only:
+// six more planners cost about a minute of compile time per build, and the float goal-box
+// planner is tested in the firmware's own tests (tests/planner/test_goal_box.cpp).
 #include <stdexcept>
 #include <string>
 
@@ -24,7 +26,9 @@ PlanRecord plan_task_goal_box(int horizon, const PlannerSettings<Scalar>& settin
 }
 template PlanRecord plan_task_goal_box<double>(int, const PlannerSettings<double>&, double, double, double, double,
                                                bool);
-template PlanRecord plan_task_goal_box<float>(int, const PlannerSettings<float>&, double, double, double, double,
-                                              bool);
+template <>
+PlanRecord plan_task_goal_box<float>(int, const PlannerSettings<float>&, double, double, double, double, bool) {
+  throw std::invalid_argument("goal-box planning in the host tools is double only (no --precision float)");
+}
 
 }  // namespace fmp::host

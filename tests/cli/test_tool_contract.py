@@ -161,6 +161,9 @@ class Specific(unittest.TestCase):
             if relaxed == "1":
                 self.assertLessEqual(abs(float(cols["s3_y"]) - 0.88765671538233659), 0.005 + 1e-9)
                 self.assertLessEqual(abs(float(cols["s3_xd"]) + 0.15170260918371481), 0.01 + 1e-9)
+        r = run(["--goal-tolerance", "0.005,0.01", "--precision", "float"], stdin=task)
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.assertIn("double only", r.stderr)
         for bad in ("0.005", "0,0.01", "0.005,-1", "x,0.01", "0.005,2"):
             r = run(["--goal-tolerance", bad], stdin=task)
             self.assertEqual(r.returncode, EXIT_USAGE, (bad, r.stderr))
