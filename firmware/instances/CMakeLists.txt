@@ -1,9 +1,14 @@
 # fmp::planner_instances: the planners that the host tools and tests use, FootstepPlanner<S, N>
-# for S = double, float and N = 1..6 over the committed models, instantiated once per build.
+# for S = double, float and N = 1..6 over the committed models and the goal-box planners,
+# instantiated once per build (a build without the host tools compiles only the tests' ones).
 # A unit that includes fmp/planner_instances.hpp and links this library does not compile the
 # planner's solve itself (about 8 s of g++ per planner). Not installed: the firmware stays
 # header-only for users, who may instantiate their own planners the same way.
-add_library(fmp_planner_instances STATIC planners_double.cpp planners_float.cpp)
+set(instance_sources planners_double.cpp planners_float.cpp planners_goal_box.cpp)
+if(FMP_BUILD_HOST_TOOLS)
+  list(APPEND instance_sources planners_float_tools.cpp planners_goal_box_tools.cpp)
+endif()
+add_library(fmp_planner_instances STATIC ${instance_sources})
 add_library(fmp::planner_instances ALIAS fmp_planner_instances)
 target_include_directories(fmp_planner_instances PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fmp_planner_instances PUBLIC fmp::firmware_strict)

@@ -1,10 +1,10 @@
-// The GoalMode::box planners of plan_task, in a unit of their own (they are compiled here,
-// not in fmp::planner_instances, which holds the firmware's default planners). Double only:
-// six more planners cost about a minute of compile time per build, and the float goal-box
-// planner is tested in the firmware's own tests (tests/planner/test_goal_box.cpp).
+// The GoalMode::box dispatch of plan_task (the planners are in fmp::planner_instances). Double
+// only: six more planners cost about a minute of compile time per build, and the float
+// goal-box planner is tested in the firmware's own tests (tests/planner/test_goal_box.cpp).
 #include <stdexcept>
 #include <string>
 
+#include "fmp/planner_instances.hpp"
 #include "planning/plan_one.hpp"
 #include "planning/planning.hpp"
 

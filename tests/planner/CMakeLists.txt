@@ -7,5 +7,9 @@ if(NOT FMP_SANITIZE)
   fmp_add_test(test_planner_no_alloc SOURCES test_planner_no_alloc.cpp LIBS fmp::planner_instances)
 endif()
 fmp_add_test(test_symmetric_eigen SOURCES test_symmetric_eigen.cpp LIBS fmp::firmware_strict)
-# Defines eigen_assert itself (Eigen's checks live under NDEBUG): its own executable.
-fmp_add_test(test_eigen_checks SOURCES test_eigen_checks.cpp LIBS fmp::firmware_strict)
+# Defines eigen_assert itself (Eigen's checks live under NDEBUG): its own executable. Not in
+# the sanitizer build: its point is Eigen's allocation and bounds checks, which the other host
+# builds run, and the planner it compiles runs under the sanitizers in test_planner.
+if(NOT FMP_SANITIZE)
+  fmp_add_test(test_eigen_checks SOURCES test_eigen_checks.cpp LIBS fmp::firmware_strict)
+endif()
