@@ -6,7 +6,12 @@
 # header-only for users, who may instantiate their own planners the same way.
 set(instance_sources planners_double.cpp planners_float.cpp planners_goal_box.cpp)
 if(FMP_BUILD_HOST_TOOLS)
-  list(APPEND instance_sources planners_float_tools.cpp planners_goal_box_tools.cpp)
+  list(APPEND instance_sources planners_goal_box_tools.cpp)
+  # The sanitizer build leaves out the tools' planners that its tests never run (the host tools
+  # then refuse those precisions and horizons: FMP_TESTED_PLANNERS_ONLY in host_tools/planning).
+  if(NOT FMP_SANITIZE)
+    list(APPEND instance_sources planners_float_tools.cpp planners_goal_box_tools_long.cpp)
+  endif()
 endif()
 add_library(fmp_planner_instances STATIC ${instance_sources})
 add_library(fmp::planner_instances ALIAS fmp_planner_instances)

@@ -5,3 +5,7 @@ target_link_libraries(fmp_planning PUBLIC fmp::firmware fmp::common PRIVATE fmp:
 fmp_warnings(fmp_planning)
 # Position-independent so that the Python module (python/) can link it into a shared object.
 set_target_properties(fmp_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The sanitizer build's instances hold only the planners its tests run (firmware/instances).
+if(FMP_SANITIZE)
+  target_compile_definitions(fmp_planning PRIVATE FMP_TESTED_PLANNERS_ONLY=1)
+endif()
