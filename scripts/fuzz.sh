@@ -1,22 +1,29 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (tests/fuzz, a clang project of its own) into build/fuzz and
-# runs each target for SECONDS on a fresh copy of its seed corpus (tests/fuzz/corpus/<target>).
+# runs each target on a fresh copy of its seed corpus (tests/fuzz/corpus/<target>):
+# - SECONDS: for that long, with a fresh random seed (exploration; what it finds depends on the
+#   machine's speed and load);
+# - --smoke: a fixed number of inputs per target with a fixed seed, so every run executes the
+#   same inputs whatever the load (the suite's fuzz_smoke). A crash this finds is
+#   reproducible: add its input to the corpus as regression_<what>.
 # Prints one line per target (executions, crashes); crash inputs go to
 # build/fuzz/artifacts/<target>/, full logs to build/fuzz/logs/<target>.log.
 # Exit status: 0 when every target built and ran without a crash, 1 on a crash, 2 when the
 # build (or the toolchain: clang++, libFuzzer) is missing.
 #
-# Usage: scripts/fuzz.sh SECONDS [TARGET...]     (TARGET: fuzz_csv or csv; default: all)
+# Usage: scripts/fuzz.sh SECONDS|--smoke [TARGET...]     (TARGET: fuzz_csv or csv; default: all)
 # Environment: FMP_FUZZ_JOBS (build jobs and targets run at once, default 2), FMP_FUZZ_RSS_MB (default 2048).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
 all_targets=(fuzz_can_decode fuzz_node fuzz_csv fuzz_qp_file fuzz_model_file fuzz_npy)
-if [ $# -lt 1 ] || ! [[ "$1" =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ]; then
-  echo "usage: $0 SECONDS [TARGET...]   targets: ${all_targets[*]}" >&2
+if [ $# -lt 1 ] || { [ "$1" != --smoke ] && { ! [[ "$1" =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ]; }; }; then
+  echo "usage: $0 SECONDS|--smoke [TARGET...]   targets: ${all_targets[*]}" >&2
   exit 2
 fi
+smoke=0
 seconds=$1
+[ "$1" = --smoke ] && smoke=1
 shift
 targets=()
 for t in "$@"; do
@@ -66,6 +73,27 @@ max_len_of() {
   esac
 }
 
+# Inputs per target in a --smoke run: a few seconds each on a 2-core machine (the node plans, so
+# it runs about 150 inputs a second; the readers thousands).
+smoke_runs_of() {
+  case $1 in
+    fuzz_node) echo 1000 ;;
+    fuzz_npy) echo 10000 ;;
+    fuzz_qp_file) echo 50000 ;;
+    *) echo 20000 ;;
+  esac
+}
+readonly smoke_seed=1
+# A fixed seed alone does not fix the inputs: libFuzzer also mutates with values the target
+# compared (pointers among them), which move with address-space randomisation, and it rereads
+# the corpus on a timer. The smoke run turns both off.
+no_aslr=()
+if setarch -R true 2>/dev/null; then
+  no_aslr=(setarch -R)
+elif [ $smoke -eq 1 ]; then
+  echo "fuzz: warning: setarch -R is not permitted here; the smoke inputs may vary between runs" >&2
+fi
+
 mkdir -p "$build/logs"
 # run_target T: one in-process run of T (no -jobs/-fork: a single worker, its statistics in its
 # own output); -timeout is per input, -rss_limit_mb also caps single allocations
@@ -76,7 +104,13 @@ run_target() {
   mkdir -p "$corpus" "$artifacts"
   cp tests/fuzz/corpus/"${t#fuzz_}"/* "$corpus"/ 2>/dev/null || true
   find "$artifacts" -type f | wc -l >"$build/logs/$t.before"
-  "$build/$t" "$corpus" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb="$rss_mb" \
+  local limit=(-max_total_time="$seconds")
+  local launch=()
+  if [ $smoke -eq 1 ]; then
+    limit=(-runs="$(smoke_runs_of "$t")" -seed=$smoke_seed -reload=0)
+    launch=("${no_aslr[@]}")
+  fi
+  "${launch[@]}" "$build/$t" "$corpus" "${limit[@]}" -print_final_stats=1 -rss_limit_mb="$rss_mb" \
     -timeout=10 -max_len="$(max_len_of "$t")" -artifact_prefix="$artifacts/" >"$log" 2>&1
   echo $? >"$build/logs/$t.rc"
 }
@@ -104,7 +138,11 @@ for t in "${targets[@]}"; do
   crashes=$(($(find "$artifacts" -type f | wc -l) - before))
   [ "$rc" -ne 0 ] && [ $crashes -eq 0 ] && crashes=1  # died without saving an input
   total_execs=$((total_execs + execs))
-  printf '%-16s %12s executions  %d crashes  (%s s, exit %d)\n' "$t" "$execs" "$crashes" "$seconds" "$rc"
+  if [ $smoke -eq 1 ]; then
+    printf '%-16s %12s executions  %d crashes  (seed %d, exit %d)\n' "$t" "$execs" "$crashes" $smoke_seed "$rc"
+  else
+    printf '%-16s %12s executions  %d crashes  (%s s, exit %d)\n' "$t" "$execs" "$crashes" "$seconds" "$rc"
+  fi
   if [ $crashes -gt 0 ]; then
     status=1
     grep -E -A40 'ERROR: |fuzz invariant violated|terminate called|runtime error' "$log" | head -60 >&2

@@ -1,6 +1,6 @@
 # The libFuzzer harnesses need clang, so they are a project of their own (project/), built and
-# run by scripts/fuzz.sh into build/fuzz. This (GCC) build only registers a smoke run of it:
-# 3 s per target. Not in cross builds (host code), sanitizer builds (the harnesses carry their
+# run by scripts/fuzz.sh into build/fuzz. This (GCC) build only registers its smoke run:
+# a fixed set of inputs per target (--smoke). Not in cross builds (host code), sanitizer builds (the harnesses carry their
 # own sanitizers) or firmware-only builds (the harnesses read host_tools sources).
 if(CMAKE_CROSSCOMPILING OR FMP_SANITIZE OR NOT FMP_BUILD_HOST_TOOLS)
   return()
@@ -26,7 +26,7 @@ if(NOT fmp_fuzzer_runtime)
 endif()
 
 find_program(FMP_BASH bash REQUIRED)
-add_test(NAME fuzz_smoke COMMAND ${FMP_BASH} scripts/fuzz.sh 3
+add_test(NAME fuzz_smoke COMMAND ${FMP_BASH} scripts/fuzz.sh --smoke
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 # The first run compiles the harnesses with two jobs: PROCESSORS 2 gives it both slots of a
 # `ctest -j2`, and COST starts it first instead of last.

@@ -49,7 +49,11 @@ class ScratchFile {
     const char* dir = std::getenv("TMPDIR");
     std::string base = dir && *dir ? dir : "";
     if (base.empty()) base = ::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-    path_ = base + "/fmp_fuzz_" + std::to_string(::getpid()) + suffix;
+    // The pid keeps concurrent runs apart; zero-padded, so the path (which error messages
+    // quote) has the same length in every run and a seeded run takes the same branches.
+    char pid[16];
+    std::snprintf(pid, sizeof pid, "%010ld", static_cast<long>(::getpid()));
+    path_ = base + "/fmp_fuzz_" + pid + suffix;
   }
   ~ScratchFile() { std::remove(path_.c_str()); }
   const std::string& write(const std::uint8_t* data, std::size_t size) {

@@ -404,6 +404,32 @@ TEMPLATE_TEST_CASE("node: a clock step is not elapsed time: no prediction, no ex
   CHECK(r.node->counters().clock_steps == 2);
 }
 
+
+// Found by fuzz_node: a remote frame right after a clock step was ignored before the clock was
+// read, so the step was placed at the next call and the time between the two was lost.
+TEMPLATE_TEST_CASE("node: an ignored frame still reads the clock, so time after a step counts", "[node]", double,
+                   float) {
+  NodeConfig<TestType> cfg = base_config<TestType>();
+  cfg.goal_timeout_us = 20000;
+  Rig<TestType> r(cfg);
+  r.goal(1.05, 0.3);
+  r.apex(1, 1.05, 0.2);
+  REQUIRE(r.out.size() == 2);
+  CHECK_FALSE(r.answer(0).first.fallback);
+  r.clock.t += 2000000;  // a step: 2 s > clock_step_us
+  Frame remote = encode(ApexState{}, 0);
+  remote.remote = true;
+  r.feed(remote);
+  CHECK(r.node->counters().foreign == 1);
+  CHECK(r.node->counters().clock_steps == 1);
+  // 25 ms after the step the goal is older than its 20 ms timeout.
+  r.clock.t += 25000;
+  r.apex(2, 1.05, 0.2);
+  REQUIRE(r.out.size() == 4);
+  CHECK(r.answer(2).first.fallback);
+  CHECK(r.node->last_decision().reason == FallbackReason::missing_goal);
+  CHECK(r.node->counters().clock_steps == 1);
+}
 TEMPLATE_TEST_CASE("node: a solve cut short by the budget answers with its first action only when it is safe",
                    "[node][deadline]", double, float) {
   struct TickClock {  // every reading costs 7 us

@@ -269,13 +269,15 @@ class PlannerNode {
   template <class Clock>
   void on_frame(const can::Frame& f, std::uint64_t rx_time_us, const Clock& clock) {
     if (!ready_) return;
+    // The clock is read on every call, an ignored frame's included: a step is then placed at
+    // the first call after it, and the time after the step counts as elapsed.
+    const std::uint64_t now = clock.now_us();
+    if (!started_) start(now);
+    observe_clock(now);
     if (f.extended || f.remote) {
       ++counters_.foreign;
       return;
     }
-    const std::uint64_t now = clock.now_us();
-    if (!started_) start(now);
-    observe_clock(now);
     switch (f.id) {
       case can::kApexStateId: {
         const can::RxResult r = rx_apex_.on_frame(f, rx_time_us, now);
