@@ -28,7 +28,7 @@ endif()
 # only add a serial LTO link step (and its lto-wrapper warning). Directory scope: python/ only.
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(fmp_python fmp_module.cpp)
-target_link_libraries(fmp_python PRIVATE fmp::planning fmp::sim fmp::firmware)
+target_link_libraries(fmp_python PRIVATE fmp::planning fmp::sim fmp::robot fmp::firmware)
 set_target_properties(fmp_python PROPERTIES
   OUTPUT_NAME fmp
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python

@@ -22,6 +22,7 @@
 #include "fmp/models/return_map.hpp"
 #include "fmp/version.hpp"
 #include "planning/planning.hpp"
+#include "robot/description.hpp"
 #include "sim/aslip.hpp"
 
 namespace py = pybind11;
@@ -184,10 +185,13 @@ class Outputs {
 
 // ---- step ----
 
-const fmp::sim::Params& default_params() {
-  static const fmp::sim::Params params{};
-  return params;
+// The state-action box of the robot the module's models were trained for.
+const fmp::robot::Model& box_of_models() {
+  static const fmp::robot::Model m = fmp::robot::nondimensional(fmp::robot::paper());
+  return m;
 }
+
+const fmp::sim::Params& default_params() { return box_of_models().params; }
 
 // Status names as a numpy unicode array (dtype U<longest name>), so `status == "valid"` works.
 py::array step_status_names(const std::vector<fmp::sim::StepStatus>& codes) {
@@ -223,7 +227,8 @@ py::dict step(const py::object& y, const py::object& xd, const py::object& alpha
           fmp::sim::step(default_params(), cols[0].at(i), cols[1].at(i), cols[2].at(i), cols[3].at(i));
       const bool valid = r.status == fmp::sim::StepStatus::valid;
       status[static_cast<std::size_t>(i)] = r.status;
-      outside[static_cast<std::size_t>(i)] = r.outside_box ? 1 : 0;
+      outside[static_cast<std::size_t>(i)] =
+          box_of_models().contains(cols[0].at(i), cols[1].at(i), cols[2].at(i), cols[3].at(i)) ? 0 : 1;
       dx[i] = valid ? r.dx : kNaN;
       y1[i] = valid ? r.y1 : kNaN;
       xd1[i] = valid ? r.xd1 : kNaN;

@@ -134,7 +134,8 @@ std::string export_header(const train::Model& model, const ExportOptions& opt) {
   for (const auto& kv : prov) comment(os, "  " + kv.first + " = " + kv.second);
   os << "//\n// Interface: see firmware/include/fmp/mlp.hpp, e.g.\n"
      << "//   fmp::Mlp<double, " << opt.name_space << "::" << opt.struct_name << "> net;\n"
-     << "#pragma once\n#include \"fmp/mlp.hpp\"\n\n"
+     << "#pragma once\n#include \"fmp/mlp.hpp\"\n"
+     << (opt.robot ? "#include \"fmp/robot.hpp\"\n" : "") << "\n"
      << "namespace " << opt.name_space << " {\n\n"
      << "struct " << opt.struct_name << " {\n"
      << "  static constexpr const char* name = " << quote(opt.model_name) << ";\n"
@@ -200,6 +201,27 @@ std::string export_header(const train::Model& model, const ExportOptions& opt) {
     os << "},\n";
   }
   os << "  };\n\n";
+  if (opt.robot) {
+    const RobotData& r = *opt.robot;
+    if (opt.robot_name.empty()) throw std::invalid_argument("export: the robot has no name");
+    auto range = [&](const Range& x) {
+      if (!(x.lo < x.hi)) throw std::invalid_argument("export: empty robot range");
+      return "{" + format_double(x.lo) + ", " + format_double(x.hi) + "}";
+    };
+    char hash[24];
+    std::snprintf(hash, sizeof hash, "0x%016llxull", static_cast<unsigned long long>(r.hash));
+    os << "  // The robot these weights were trained for (" << opt.robot_source << "), in model units:\n"
+       << "  // name, description hash, state box (y, xd), action box (alpha, dL), goal tolerance,\n"
+       << "  // objective weights, margin weights.\n";
+    os << "  static constexpr fmp::RobotData robot = {\n"
+       << "      " << quote(opt.robot_name) << ", " << hash << ",\n"
+       << "      " << range(r.y) << ", " << range(r.xd) << ", " << range(r.alpha) << ", " << range(r.dL) << ",\n"
+       << "      " << format_double(r.goal_tolerance_y) << ", " << format_double(r.goal_tolerance_xd) << ", "
+       << format_double(r.objective_y) << ", " << format_double(r.objective_xd) << ",\n"
+       << "      {";
+    for (int i = 0; i < 4; ++i) os << (i ? ", " : "") << format_double(r.margin_weights[i]);
+    os << "}};\n\n";
+  }
   for (const auto& kv : opt.constants) os << "  static constexpr double " << kv.first << " = " << format_double(kv.second) << ";\n";
   if (!opt.constants.empty()) os << "\n";
   os << "  static constexpr int provenance_count = " << prov.size() << ";\n"

@@ -4,10 +4,12 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "fmp/robot.hpp"
 #include "train/model.hpp"
 
 namespace fmp::codegen {
@@ -25,6 +27,13 @@ struct ExportOptions {
   // Named constants written as `static constexpr double NAME = value;` (e.g. the margin
   // threshold calibrated for the planner). Names must be identifiers; values finite.
   std::vector<std::pair<std::string, double>> constants;
+  // The robot the model was trained for, written as `static constexpr fmp::RobotData robot`
+  // (the planner takes its box, tolerance and weights from it). `robot_source` names the
+  // description in the comment above it. Without one, the header has no robot (a model a
+  // planner cannot use, e.g. a test network).
+  std::optional<RobotData> robot;
+  std::string robot_name;    // owns the text robot->name points to
+  std::string robot_source;
   // Self-test inputs, one per row. Empty: self_test_count points drawn uniformly from
   // in_offset +- sqrt(3) in_scale (the box a uniform training set standardises to) with
   // a std::mt19937_64 seeded with self_test_seed.

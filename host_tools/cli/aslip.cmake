@@ -1,1 +1,1 @@
-fmp_add_tool(aslip SOURCES aslip.cpp LIBS fmp::sim)
+fmp_add_tool(aslip SOURCES aslip.cpp LIBS fmp::sim fmp::robot)

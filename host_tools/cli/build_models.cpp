@@ -1,5 +1,5 @@
 // build_models: the learned-models pipeline of issue 3 on the command line.
-//   build_models [--config tiny|default|full] [--out DIR] [--export-to DIR] [--seed S]
+//   build_models [--robot FILE] [--config tiny|default|full] [--out DIR] [--export-to DIR] [--seed S]
 //                [--samples N] [--activation relu|tanh|softplus|silu] [--threads N]
 //                [--boundary-fraction F] [--aggregation-rounds R] [--aggregation-fraction F]
 //                [--aggregation-epsilon E]
@@ -10,17 +10,19 @@
 
 #include "cli/args.hpp"
 #include "cli/tool.hpp"
+#include "cli/robot_option.hpp"
 #include "models/pipeline.hpp"
 
 namespace {
 
 const char* kUsage =
-    "usage: build_models [--config tiny|default|full] [--out DIR] [--export-to DIR]\n"
+    "usage: build_models [--robot FILE] [--config tiny|default|full] [--out DIR] [--export-to DIR]\n"
     "       [--seed S] [--samples N] [--activation relu|tanh|softplus|silu] [--threads N]\n"
     "       [--time-limit S (0: none)] [--boundary-fraction F] [--aggregation-rounds R]\n"
     "       [--aggregation-fraction F] [--aggregation-epsilon E] [--no-compare] [--quiet]\n"
-    "Samples, labels and trains the return map P and the failure margin M, writes DIR/report.md\n"
-    "and, with --export-to, the generated model headers.\n";
+    "Samples, labels and trains the return map P and the failure margin M of the robot described\n"
+    "by FILE (default: the paper's, robots/aslip-paper.json), writes DIR/report.md and, with\n"
+    "--export-to, the generated model headers.\n";
 
 // What the user names (a preset, an activation) is a usage error when unknown.
 template <class F>
@@ -45,10 +47,11 @@ void require_writable_dir(const std::string& dir, const char* option) {
 int main(int argc, char** argv) {
   return fmp::host::run_tool("build_models", kUsage, argc, argv, [&] {
     fmp::host::Args args(argc, argv, 1,
-                         {"config", "out", "export-to", "seed", "samples", "activation", "threads", "time-limit",
+                         {"robot", "config", "out", "export-to", "seed", "samples", "activation", "threads", "time-limit",
                           "boundary-fraction", "aggregation-rounds", "aggregation-fraction", "aggregation-epsilon"},
                          {"no-compare", "quiet"});
     auto c = as_usage([&] { return fmp::models::preset(args.str("config", "default")); });
+    if (args.has("robot")) c.robot = fmp::host::load_robot(args.str("robot"));
     c.out_dir = args.str("out", "out/models");
     c.export_dir = args.str("export-to");
     c.seed = static_cast<std::uint64_t>(args.integer("seed", static_cast<long>(c.seed), 0, 1L << 40));
@@ -88,7 +91,8 @@ int main(int argc, char** argv) {
     if (args.has("quiet")) c.return_map.progress = c.margin.progress = false;
     require_writable_dir(c.out_dir, "--out");
     require_writable_dir(c.export_dir, "--export-to");
-    c.regenerate_command = "build/host/bin/build_models --config " + c.name + " --seed " + std::to_string(c.seed) +
+    c.regenerate_command = "build/host/bin/build_models" +
+                           (args.has("robot") ? " --robot " + args.str("robot") : std::string()) + " --config " + c.name + " --seed " + std::to_string(c.seed) +
                            (args.has("activation") ? " --activation " + args.str("activation") : "") +
                            (args.has("boundary-fraction") ? " --boundary-fraction " + args.str("boundary-fraction") : "") +
                            (args.has("aggregation-rounds") ? " --aggregation-rounds " + args.str("aggregation-rounds") : "") +

@@ -14,6 +14,7 @@
 #include "cli/tool.hpp"
 #include "eval/report.hpp"
 #include "eval/run.hpp"
+#include "cli/robot_option.hpp"
 
 using namespace fmp;
 
@@ -23,17 +24,20 @@ const char* kUsage =
     "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
     "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--ipopt-print-level L]\n"
     "                [--closed-loop on|off (on)] [--ground-truth on|off (on)]\n"
-    "                [--goal-tolerance DY,DXD (none: exact goals)] [--quiet]\n"
-    "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n";
+    "                [--goal-tolerance DY,DXD (none: exact goals)] [--robot FILE] [--quiet]\n"
+    "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n"
+    "--robot FILE: the robot description; it must be the one this build's models were trained for\n"
+    "(default: the paper's, robots/aslip-paper.json).\n";
 }
 
 int main(int argc, char** argv) {
   return host::run_tool("evaluate", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level",
-                     "closed-loop", "ground-truth", "goal-tolerance"},
+                     "closed-loop", "ground-truth", "goal-tolerance", "robot"},
                     {"quiet"});
     eval::EvalConfig cfg;
+    cfg.robot = robot::nondimensional(host::robot_option(args, models::FailureMarginModel::robot));
     cfg.tasks = static_cast<std::size_t>(args.integer("tasks", 1000, 1, 10000000));
     cfg.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 0x7fffffffffffffffL));
     cfg.epsilon = args.number("epsilon", cfg.epsilon);

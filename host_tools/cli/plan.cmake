@@ -1,1 +1,1 @@
-fmp_add_tool(plan SOURCES plan.cpp LIBS fmp::planning)
+fmp_add_tool(plan SOURCES plan.cpp LIBS fmp::planning fmp::robot)

@@ -1,7 +1,7 @@
 // plan: footstep plans for tasks y0,xd0,yg,xdg (CSV on stdin, optional header), one row each.
 //   plan [--horizon N] [--objective state|none] [--margin on|off] [--epsilon E]
 //        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
-//        [--time-budget-us B] [--goal-tolerance DY,DXD]
+//        [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE]
 // --time-budget-us: each solve stops with status time_limit once B us of wall time are spent
 // (solve_us shows the time each took); a0_safe says whether the first action of the plan, a
 // time_limit one included, is in the box with M(s0, a0) >= epsilon. The plans then depend on
@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "cli/robot_option.hpp"
 #include "cli/tool.hpp"
 #include "common/csv.hpp"
 #include "planning/planning.hpp"
@@ -48,13 +49,16 @@ int run(const host::Args& args, int horizon, unsigned threads) {
 const char* kUsage =
     "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
     "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
-    "            [--time-budget-us B] [--goal-tolerance DY,DXD] < tasks.csv\n"
-    "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row.\n";
+    "            [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE] < tasks.csv\n"
+    "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row, in model units.\n"
+    "--robot FILE: the robot description; it must be the one this build's models were trained for\n"
+    "(default: the paper's, robots/aslip-paper.json).\n";
 
 int main(int argc, char** argv) {
   return host::run_tool("plan", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads",
-                                    "time-budget-us", "goal-tolerance"});
+                                    "time-budget-us", "goal-tolerance", "robot"});
+    (void)host::robot_option(args, models::FailureMarginModel::robot);  // refuses another robot's description
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));
     const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
     const std::string prec = args.str("precision", "double");

@@ -26,15 +26,15 @@ std::uint64_t splitmix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-Pair scaled(const Pair& x) {
+Pair scaled(const Pair& x, const Weights& w) {
   Pair q;
-  for (int d = 0; d < 4; ++d) q[d] = x[d] * std::sqrt(kMarginWeights[d]);
+  for (int d = 0; d < 4; ++d) q[d] = x[d] * std::sqrt(w[d]);
   return q;
 }
 
-void simulate_into(Dataset& ds, std::size_t i, const sim::Params& params) {
+void simulate_into(Dataset& ds, std::size_t i, const robot::Model& robot) {
   const Pair& x = ds.inputs[i];
-  const auto r = sim::step(params, x[0], x[1], x[2], x[3]);
+  const auto r = sim::step(robot.params, x[0], x[1], x[2], x[3]);
   ds.status[i] = static_cast<std::uint8_t>(r.status);
   ds.next[i] = r.status == sim::StepStatus::valid ? Apex{r.dx, r.y1, r.xd1} : Apex{kNaN, kNaN, kNaN};
 }
@@ -51,10 +51,9 @@ double uniform01(std::uint64_t seed, std::uint64_t index, unsigned coord) {
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
-Pair uniform_pair(std::uint64_t seed, std::uint64_t index) {
-  using B = sim::Box;
-  const double lo[4] = {B::y_min, B::xd_min, B::alpha_min, B::dL_min};
-  const double hi[4] = {B::y_max, B::xd_max, B::alpha_max, B::dL_max};
+Pair uniform_pair(const robot::Model& robot, std::uint64_t seed, std::uint64_t index) {
+  const double lo[4] = {robot.y.lo, robot.xd.lo, robot.alpha.lo, robot.dL.lo};
+  const double hi[4] = {robot.y.hi, robot.xd.hi, robot.alpha.hi, robot.dL.hi};
   Pair p;
   for (unsigned d = 0; d < 4; ++d) p[d] = lo[d] + (hi[d] - lo[d]) * uniform01(seed, index, d);
   return p;
@@ -74,7 +73,7 @@ std::string Dataset::hash() const {
   return hex64(h);
 }
 
-Dataset sample_uniform(std::size_t n, std::uint64_t seed, const sim::Params& params, unsigned threads) {
+Dataset sample_uniform(std::size_t n, std::uint64_t seed, const robot::Model& robot, unsigned threads) {
   Dataset ds;
   ds.seed = seed;
   ds.uniform_count = n;
@@ -82,8 +81,8 @@ Dataset sample_uniform(std::size_t n, std::uint64_t seed, const sim::Params& par
   ds.status.resize(n);
   ds.next.resize(n);
   host::parallel_for(n, threads, [&](std::size_t i) {
-    ds.inputs[i] = uniform_pair(seed, i);
-    simulate_into(ds, i, params);
+    ds.inputs[i] = uniform_pair(robot, seed, i);
+    simulate_into(ds, i, robot);
   });
   return ds;
 }
@@ -100,11 +99,13 @@ struct ClassDistance::Impl {
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 4>;
   Cloud cloud;
   std::unique_ptr<Tree> tree;
+  Weights weights;
 };
 
-ClassDistance::ClassDistance(const std::vector<Pair>& points) : impl_(new Impl) {
+ClassDistance::ClassDistance(const std::vector<Pair>& points, const Weights& weights) : impl_(new Impl) {
+  impl_->weights = weights;
   impl_->cloud.pts.reserve(points.size());
-  for (const auto& p : points) impl_->cloud.pts.push_back(scaled(p));
+  for (const auto& p : points) impl_->cloud.pts.push_back(scaled(p, weights));
   if (!points.empty()) {
     impl_->tree = std::make_unique<Impl::Tree>(4, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     impl_->tree->buildIndex();
@@ -115,7 +116,7 @@ ClassDistance::~ClassDistance() { delete impl_; }
 
 double ClassDistance::distance(const Pair& x, std::size_t* nearest) const {
   if (!impl_->tree) return std::numeric_limits<double>::infinity();
-  const Pair q = scaled(x);
+  const Pair q = scaled(x, impl_->weights);
   std::size_t idx = 0;
   double d2 = 0;
   nanoflann::KNNResultSet<double> rs(1);
@@ -125,10 +126,10 @@ double ClassDistance::distance(const Pair& x, std::size_t* nearest) const {
   return std::sqrt(d2);
 }
 
-void label_margins(Dataset& ds, unsigned threads) {
+void label_margins(Dataset& ds, const Weights& weights, unsigned threads) {
   std::vector<Pair> valid, invalid;
   for (std::size_t i = 0; i < ds.size(); ++i) (ds.valid(i) ? valid : invalid).push_back(ds.inputs[i]);
-  const ClassDistance to_valid(valid), to_invalid(invalid);
+  const ClassDistance to_valid(valid, weights), to_invalid(invalid, weights);
   ds.margin.assign(ds.size(), 0.0);
   // b = d(V^c) - d(V): a valid sample is at distance 0 from V, an invalid one from V^c.
   host::parallel_for(ds.size(), threads, [&](std::size_t i) {
@@ -136,7 +137,7 @@ void label_margins(Dataset& ds, unsigned threads) {
   });
 }
 
-void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const sim::Params& params,
+void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const robot::Model& robot,
                           unsigned threads) {
   if (budget == 0) return;
   if (bisections < 1) throw std::invalid_argument("bisections must be >= 1");
@@ -154,7 +155,7 @@ void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const
       else invalid.push_back(ds.inputs[i]), invalid_idx.push_back(i);
     }
     if (valid.empty() || invalid.empty()) return;
-    const ClassDistance to_valid(valid), to_invalid(invalid);
+    const ClassDistance to_valid(valid, robot.margin_weights), to_invalid(invalid, robot.margin_weights);
     const std::size_t base = ds.size();
     const std::size_t add = segs * static_cast<std::size_t>(bisections);
     ds.inputs.resize(base + add);
@@ -176,7 +177,7 @@ void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const
         for (int d = 0; d < 4; ++d) mid[d] = 0.5 * (in[d] + out[d]);
         const std::size_t slot = base + s * static_cast<std::size_t>(bisections) + static_cast<std::size_t>(b);
         ds.inputs[slot] = mid;
-        simulate_into(ds, slot, params);
+        simulate_into(ds, slot, robot);
         const bool mid_valid = ds.valid(slot);
         (mid_valid == from_valid ? in : out) = mid;
       }
@@ -187,12 +188,12 @@ void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const
 }
 
 std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, int bisections,
-                                 const sim::Params& params, unsigned threads) {
+                                 const robot::Model& robot, unsigned threads) {
   if (bisections < 0) throw std::invalid_argument("bisections must be >= 0");
   if (anchors.empty()) return 0;
   std::vector<Pair> valid, invalid;
   for (std::size_t i = 0; i < ds.size(); ++i) (ds.valid(i) ? valid : invalid).push_back(ds.inputs[i]);
-  const ClassDistance to_valid(valid), to_invalid(invalid);
+  const ClassDistance to_valid(valid, robot.margin_weights), to_invalid(invalid, robot.margin_weights);
   const std::size_t base = ds.size(), per = 1 + static_cast<std::size_t>(bisections);
   const std::size_t add = anchors.size() * per;
   ds.inputs.resize(base + add);
@@ -201,13 +202,13 @@ std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, 
   host::parallel_for(anchors.size(), threads, [&](std::size_t a) {
     const std::size_t first = base + a * per;
     ds.inputs[first] = anchors[a];
-    simulate_into(ds, first, params);
+    simulate_into(ds, first, robot);
     const bool from_valid = ds.valid(first);
     const auto& other = from_valid ? invalid : valid;
     if (other.empty()) {  // nothing to bisect towards: repeat the anchor's neighbourhood
       for (std::size_t b = 1; b < per; ++b) {
         ds.inputs[first + b] = anchors[a];
-        simulate_into(ds, first + b, params);
+        simulate_into(ds, first + b, robot);
       }
       return;
     }
@@ -218,7 +219,7 @@ std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, 
       Pair mid;
       for (int d = 0; d < 4; ++d) mid[d] = 0.5 * (in[d] + out[d]);
       ds.inputs[first + b] = mid;
-      simulate_into(ds, first + b, params);
+      simulate_into(ds, first + b, robot);
       (ds.valid(first + b) == from_valid ? in : out) = mid;
     }
   });
@@ -230,7 +231,9 @@ std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, 
 }
 
 // ---- storage
-void save_dataset(const std::string& dir, const Dataset& ds, const sim::Params& params) {
+void save_dataset(const std::string& dir, const Dataset& ds, const robot::Description& description) {
+  const robot::Model robot = robot::nondimensional(description);
+  const sim::Params& params = robot.params;
   std::filesystem::create_directories(dir);
   const std::size_t n = ds.size();
   write_npy(dir + "/inputs.npy", ds.inputs.data()->data(), n, 4);
@@ -247,13 +250,13 @@ void save_dataset(const std::string& dir, const Dataset& ds, const sim::Params& 
   j["planned_count"] = ds.planned_count;
   j["labelled"] = !ds.margin.empty();
   j["hash"] = ds.hash();
-  using B = sim::Box;
-  j["box"] = {{"y", {B::y_min, B::y_max}}, {"xd", {B::xd_min, B::xd_max}},
-              {"alpha", {B::alpha_min, B::alpha_max}}, {"dL", {B::dL_min, B::dL_max}}};
+  j["robot"] = {{"name", description.name}, {"hash", "fnv1a64:" + robot::hash_hex(description.hash)}};
+  j["box"] = {{"y", {robot.y.lo, robot.y.hi}}, {"xd", {robot.xd.lo, robot.xd.hi}},
+              {"alpha", {robot.alpha.lo, robot.alpha.hi}}, {"dL", {robot.dL.lo, robot.dL.hi}}};
   j["model"] = {{"stiffness", params.stiffness}, {"damping_ratio", params.damping_ratio},
-                {"friction", params.friction}, {"rel_tol", params.rel_tol}, {"abs_tol", params.abs_tol},
+                {"friction", params.friction}, {"stance_timeout", params.stance_timeout}, {"rel_tol", params.rel_tol}, {"abs_tol", params.abs_tol},
                 {"actuator", params.actuator == sim::ActuatorProfile::step ? "step" : "ramp"}};
-  j["margin_weights"] = kMarginWeights;
+  j["margin_weights"] = robot.margin_weights;
   nlohmann::ordered_json counts;
   const auto c = ds.counts();
   for (int s = 0; s < sim::kStepStatusCount; ++s) counts[sim::to_string(static_cast<sim::StepStatus>(s))] = c[s];

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "robot/description.hpp"
 #include "sim/aslip.hpp"
 
 namespace fmp::data {
@@ -17,8 +18,9 @@ namespace fmp::data {
 using Pair = std::array<double, 4>;   // (y, xd, alpha, dL)
 using Apex = std::array<double, 3>;   // (dx, y', xd')
 
-// The margin's weighted norm W = diag(6.25, 0.25, 0.309, 2.5) (spec §6).
-constexpr std::array<double, 4> kMarginWeights{6.25, 0.25, 0.309, 2.5};
+// Every sampling function takes the robot (robot::Model): its simulator parameters, its
+// state-action box, and the margin's weighted norm W (the paper's: diag(6.25, 0.25, 0.309, 2.5)).
+using Weights = std::array<double, 4>;
 
 struct Dataset {
   std::vector<Pair> inputs;
@@ -39,16 +41,16 @@ struct Dataset {
 
 // Uniform deterministic draw in [0, 1) for (seed, index, coordinate).
 double uniform01(std::uint64_t seed, std::uint64_t index, unsigned coord);
-// Sample i of the uniform box draw with this seed.
-Pair uniform_pair(std::uint64_t seed, std::uint64_t index);
+// Sample i of the uniform draw of the robot's box with this seed.
+Pair uniform_pair(const robot::Model& robot, std::uint64_t seed, std::uint64_t index);
 
 // n uniform samples of the box, simulated.
-Dataset sample_uniform(std::size_t n, std::uint64_t seed, const sim::Params& params, unsigned threads);
+Dataset sample_uniform(std::size_t n, std::uint64_t seed, const robot::Model& robot, unsigned threads);
 
 // Adds `budget` simulated samples near the valid/invalid boundary: segments from anchor
 // samples to their nearest opposite-class neighbour (weighted norm) are bisected
 // `bisections` times; every midpoint simulated is kept.
-void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const sim::Params& params,
+void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const robot::Model& robot,
                           unsigned threads);
 
 // Planner-driven aggregation (issue 15): every anchor (a state-action pair a plan used) is
@@ -56,15 +58,15 @@ void add_boundary_samples(Dataset& ds, std::size_t budget, int bisections, const
 // `bisections` times; all 1 + bisections points per anchor are kept. Returns the number of
 // anchors that failed in simulation.
 std::size_t add_anchored_samples(Dataset& ds, const std::vector<Pair>& anchors, int bisections,
-                                 const sim::Params& params, unsigned threads);
+                                 const robot::Model& robot, unsigned threads);
 
 // Signed distance of each sample to the other class (positive valid), weighted norm.
-void label_margins(Dataset& ds, unsigned threads);
+void label_margins(Dataset& ds, const Weights& weights, unsigned threads);
 
 // Nearest-neighbour distances to one class, in the weighted norm, via a k-d tree (nanoflann).
 class ClassDistance {
  public:
-  explicit ClassDistance(const std::vector<Pair>& points);
+  ClassDistance(const std::vector<Pair>& points, const Weights& weights);
   ~ClassDistance();
   ClassDistance(const ClassDistance&) = delete;
   ClassDistance& operator=(const ClassDistance&) = delete;
@@ -78,9 +80,10 @@ class ClassDistance {
 };
 
 // Storage: DIR/inputs.npy (n,4) f8, status.npy (n,) u1, next_apex.npy (n,3) f8,
-// margin.npy (n,) f8 when labelled, and DIR/dataset.json with the seed, box, model parameters,
-// counts per status, hash and project version. Loading refuses truncated or mismatched files.
-void save_dataset(const std::string& dir, const Dataset& ds, const sim::Params& params);
+// margin.npy (n,) f8 when labelled, and DIR/dataset.json with the seed, the robot (its name,
+// description hash, box, model parameters, margin weights), counts per status, hash and
+// project version. Loading refuses truncated or mismatched files.
+void save_dataset(const std::string& dir, const Dataset& ds, const robot::Description& robot);
 Dataset load_dataset(const std::string& dir);
 
 }  // namespace fmp::data

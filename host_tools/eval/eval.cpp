@@ -27,26 +27,25 @@ double unit(std::uint64_t& state) { return double(splitmix64(state) >> 11) * 0x1
 double uniform(std::uint64_t& state, double lo, double hi) { return lo + (hi - lo) * unit(state); }
 }  // namespace
 
-Task draw_task(std::uint64_t seed, int id) {
+Task draw_task(std::uint64_t seed, int id, const robot::Model& robot) {
   // The stream's start is a hash of (seed, id). A start that is linear in id with splitmix's own
   // increment would make task id + 2 begin where task id ends (its y0, xd0 = task id's goal).
   std::uint64_t mixer = seed ^ 0x8CB92BA72F3D8DD7ull;
   const std::uint64_t seed_key = splitmix64(mixer);
   std::uint64_t id_state = seed_key + std::uint64_t(id) * 0xD1B54A32D192ED03ull;
   std::uint64_t st = splitmix64(id_state);
-  using B = sim::Box;
   Task t;
   t.id = id;
-  t.y0 = uniform(st, B::y_min, B::y_max);
-  t.xd0 = uniform(st, B::xd_min, B::xd_max);
-  t.yg = uniform(st, B::y_min, B::y_max);
-  t.xdg = uniform(st, B::xd_min, B::xd_max);
+  t.y0 = uniform(st, robot.y.lo, robot.y.hi);
+  t.xd0 = uniform(st, robot.xd.lo, robot.xd.hi);
+  t.yg = uniform(st, robot.y.lo, robot.y.hi);
+  t.xdg = uniform(st, robot.xd.lo, robot.xd.hi);
   return t;
 }
 
-std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed) {
+std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed, const robot::Model& robot) {
   std::vector<Task> v(count);
-  for (std::size_t i = 0; i < count; ++i) v[i] = draw_task(seed, int(i));
+  for (std::size_t i = 0; i < count; ++i) v[i] = draw_task(seed, int(i), robot);
   return v;
 }
 
@@ -99,10 +98,12 @@ const char* to_string(Outcome o) {
   return "unknown";
 }
 
-double goal_norm(double dy, double dxd) { return std::sqrt(6.25 * dy * dy + 0.25 * dxd * dxd); }
+double goal_norm(double dy, double dxd, const robot::Model& robot) {
+  return std::sqrt(robot.objective_y * dy * dy + robot.objective_xd * dxd * dxd);
+}
 
-bool within_goal_tolerance(double y, double xd, double yg, double xdg) {
-  return std::abs(y - yg) <= kGoalToleranceY && std::abs(xd - xdg) <= kGoalToleranceXd;
+bool within_goal_tolerance(double y, double xd, double yg, double xdg, const robot::Model& robot) {
+  return std::abs(y - yg) <= robot.goal_tolerance_y && std::abs(xd - xdg) <= robot.goal_tolerance_xd;
 }
 
 const char* to_string(LoopOutcome o) {
@@ -116,7 +117,8 @@ const char* to_string(LoopOutcome o) {
   return "unknown";
 }
 
-ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const sim::Params& params) {
+ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const robot::Model& robot) {
+  const sim::Params& params = robot.params;
   const PlannerSettings<double> settings = cell_settings(c, epsilon);
   ClosedLoop loop;
   double y = t.y0, xd = t.xd0;
@@ -124,7 +126,7 @@ ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const s
   int last_hop = -1;      // the hop it was made at
   for (int k = 0; k < c.horizon + kClosedLoopExtraHops; ++k) {
     const bool due = k >= c.horizon;  // the goal was due at hop N: extra hops
-    if (due && within_goal_tolerance(y, xd, t.yg, t.xdg)) break;
+    if (due && within_goal_tolerance(y, xd, t.yg, t.xdg, robot)) break;
     const int left = due ? 1 : c.horizon - k;
     const host::PlanRecord plan = host::plan_task<double>(left, settings, y, xd, t.yg, t.xdg);
     double alpha = 0, dL = 0;
@@ -157,11 +159,12 @@ ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const s
   loop.y = y;
   loop.xd = xd;
   if (loop.outcome == LoopOutcome::not_run)
-    loop.outcome = within_goal_tolerance(y, xd, t.yg, t.xdg) ? LoopOutcome::reached : LoopOutcome::missed;
+    loop.outcome = within_goal_tolerance(y, xd, t.yg, t.xdg, robot) ? LoopOutcome::reached : LoopOutcome::missed;
   return loop;
 }
 
-Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg, const sim::Params& params) {
+Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg, const robot::Model& robot) {
+  const sim::Params& params = robot.params;
   Judgement j;
   const int N = plan.horizon;
   const bool shaped = N >= 1 && int(plan.y.size()) == N + 1 && int(plan.xd.size()) == N + 1 &&
@@ -205,7 +208,7 @@ Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg
     j.outcome = Outcome::infeasible;
   else
     j.outcome = j.pair_fail_step < 0 ? Outcome::valid : Outcome::invalid;
-  if (j.outcome == Outcome::valid && j.replay_ok) j.goal_error = goal_norm(y - yg, xd - xdg);
+  if (j.outcome == Outcome::valid && j.replay_ok) j.goal_error = goal_norm(y - yg, xd - xdg, robot);
   return j;
 }
 
@@ -248,7 +251,8 @@ const char* to_string(LossCause c) {
 }
 
 LossCause classify_loss(const Judgement& j, const feasibility::Result& truth, const Cell& c, double epsilon,
-                        double y0, double xd0, double yg, double xdg, const sim::Params& params) {
+                        double y0, double xd0, double yg, double xdg, const robot::Model& robot) {
+  const sim::Params& params = robot.params;
   if (truth.verdict != feasibility::Verdict::feasible || j.outcome == Outcome::valid) return LossCause::none;
   if (j.outcome == Outcome::invalid) return LossCause::invalid;
   const Mlp<double, models::FailureMarginModel> margin;
@@ -275,7 +279,7 @@ LossCause classify_loss(const Judgement& j, const feasibility::Result& truth, co
     y = p(1);
     xd = p(2);
   }
-  if (!within_goal_tolerance(y, xd, yg, xdg)) return LossCause::return_map;
+  if (!within_goal_tolerance(y, xd, yg, xdg, robot)) return LossCause::return_map;
   return LossCause::local;
 }
 

@@ -7,7 +7,8 @@
 //   judge     declared infeasible (solver status != solved), invalid solution (a planned pair
 //             (s_n, a_n) fails in the simulator), valid solution; plus the stricter open-loop
 //             replay of a_0..a_{N-1} from s_0 and, when it succeeds, the goal error it reaches
-//             in the H-norm sqrt(d' H d), H = diag(6.25, 0.25) (the objective's weights)
+//             in the H-norm sqrt(d' H d), H = the robot's objective weights (the paper's:
+//             diag(6.25, 0.25))
 //   closed    the closed loop with a shrinking horizon (run_closed_loop): the plan is executed
 //             hop by hop in the simulator, replanned from the true apex each time
 #pragma once
@@ -20,6 +21,7 @@
 #include "feasibility/feasibility.hpp"
 #include "fmp/footstep_planner.hpp"
 #include "planning/planning.hpp"
+#include "robot/description.hpp"
 #include "sim/aslip.hpp"
 
 namespace fmp::eval {
@@ -30,9 +32,9 @@ struct Task {
 };
 
 // Task i of `seed`: its own splitmix64 stream, so the draw is reproducible and does not depend
-// on `count` or on the thread count.
-Task draw_task(std::uint64_t seed, int id);
-std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed);
+// on `count` or on the thread count. s_0 and the goal are uniform in the robot's state box.
+Task draw_task(std::uint64_t seed, int id, const robot::Model& robot = robot::paper_model());
+std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed, const robot::Model& robot = robot::paper_model());
 
 enum class SolverKind : std::uint8_t { sqp = 0, ipopt = 1 };
 const char* to_string(SolverKind s);
@@ -77,20 +79,20 @@ struct Judgement {
   double goal_error = std::numeric_limits<double>::quiet_NaN();
 };
 
-// H-norm sqrt(6.25 dy^2 + 0.25 dxd^2).
-double goal_norm(double dy, double dxd);
+// H-norm sqrt(H_y dy^2 + H_xd dxd^2) with the robot's objective weights (the paper's: 6.25, 0.25).
+double goal_norm(double dy, double dxd, const robot::Model& robot = robot::paper_model());
 
 // Judges a plan with the true simulator. `solved` is whether the solver reported success.
 Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg,
-                const sim::Params& params = {});
+                const robot::Model& robot = robot::paper_model());
 
-// The goal tolerance of the closed loop: a task is reached when the apex lands this close.
-inline constexpr double kGoalToleranceY = 0.01;
-inline constexpr double kGoalToleranceXd = 0.02;
 // Hops at horizon 1 allowed after the goal was due, when it was not reached at hop N.
 inline constexpr int kClosedLoopExtraHops = 2;
 
-bool within_goal_tolerance(double y, double xd, double yg, double xdg);
+// The closed loop's test: the apex lands within the robot's goal tolerance (the paper's:
+// |dy| <= 0.01, |dxd| <= 0.02).
+bool within_goal_tolerance(double y, double xd, double yg, double xdg,
+                           const robot::Model& robot = robot::paper_model());
 
 // reached: within the goal tolerance at hop N or one of the extra hops; fell: a hop failed in
 // the simulator; gave_up: the planner declared the task infeasible before hop N; missed: the
@@ -113,7 +115,8 @@ struct ClosedLoop {
 // at hop N, then up to kClosedLoopExtraHops hops at horizon 1 follow while it is not reached.
 // When a replan fails, the hop executes the next action of the last plan that solved, as the
 // planner node's previous_plan fallback does; without one left the task is given up.
-ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const sim::Params& params = {});
+ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon,
+                           const robot::Model& robot = robot::paper_model());
 
 // Why a truly feasible task has no valid plan (the ground truth's witness W tells them apart):
 //   margin      the learned margin rules W out: M(s_n, a_n) < epsilon at a true state of W
@@ -125,7 +128,8 @@ ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const s
 enum class LossCause : std::uint8_t { none = 0, margin, return_map, local, invalid };
 const char* to_string(LossCause c);
 LossCause classify_loss(const Judgement& j, const feasibility::Result& truth, const Cell& c, double epsilon,
-                        double y0, double xd0, double yg, double xdg, const sim::Params& params = {});
+                        double y0, double xd0, double yg, double xdg,
+                        const robot::Model& robot = robot::paper_model());
 
 // One solve of one task in one cell by one solver.
 struct Result {

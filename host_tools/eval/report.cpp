@@ -59,8 +59,8 @@ std::string closed_loop_markdown(const EvalRun& run) {
   os << "### Closed loop, shrinking horizon (firmware SQP, double)\n\n"
      << "Each task executed in the true simulator: plan N - k hops from the true apex at hop k, execute the "
         "first action, replan. The goal is due at hop N (up to "
-     << kClosedLoopExtraHops << " more hops at horizon 1 if missed); reached = within |dy| <= " << kGoalToleranceY
-     << ", |dxd| <= " << kGoalToleranceXd
+     << kClosedLoopExtraHops << " more hops at horizon 1 if missed); reached = within |dy| <= "
+     << run.config.robot.goal_tolerance_y << ", |dxd| <= " << run.config.robot.goal_tolerance_xd
      << "; gave up = declared infeasible before hop N with no planned action left; fell = a hop failed in the "
         "simulator. A replan that fails executes the next action of the last plan that solved (the planner "
         "node's previous_plan fallback): hops doing so are counted.\n\n";
@@ -84,7 +84,7 @@ std::string ground_truth_markdown(const EvalRun& run) {
   os << "### Against the ground truth (firmware SQP, double)\n\n"
      << "Truly feasible: the simulator-only search (`feasibility`, host_tools/feasibility) found an N-step "
         "sequence valid at every step that ends within |dy| <= "
-     << kGoalToleranceY << ", |dxd| <= " << kGoalToleranceXd
+     << run.config.robot.goal_tolerance_y << ", |dxd| <= " << run.config.robot.goal_tolerance_xd
      << ". The lost feasible tasks by cause: declared infeasible because the learned margin rules out the "
         "witness (margin), because the learned return map does not take the witness to the goal (return map), "
         "or although the models admit it (local); or a plan that fails in the simulator (invalid). "
@@ -195,7 +195,9 @@ void write_summary_json(const EvalRun& run, const std::string& path) {
   j["goal_tolerance"] = {first.goal_tolerance_y, first.goal_tolerance_xd};
   j["threads"] = run.config.threads;
   j["wall_seconds"] = run.wall_seconds;
-  j["goal_error"] = "H-norm sqrt(6.25 dy^2 + 0.25 dxd^2) of the open-loop replay's s_N - goal";
+  j["robot"] = {{"name", run.config.robot.name}, {"hash", "fnv1a64:" + robot::hash_hex(run.config.robot.hash)}};
+  j["goal_error"] = "H-norm sqrt(" + fmt("%g", run.config.robot.objective_y) + " dy^2 + " +
+                    fmt("%g", run.config.robot.objective_xd) + " dxd^2) of the open-loop replay's s_N - goal";
   j["formulation"] = "scaled variables u in [-1,1] (FootstepNlp::evaluate), both solvers";
   json cells = json::array();
   for (std::size_t s = 0; s < run.config.solvers.size(); ++s)
@@ -263,7 +265,7 @@ int find_fig5_task(const EvalRun& run, std::size_t solver, int horizon, int& mar
       if (jm.outcome != Outcome::valid || !jm.replay_ok || jp.outcome != Outcome::invalid) continue;
       // Hard: a large change of state asked; prefer no-margin plans whose replay fails too.
       const Task& k = run.tasks[t];
-      const double score = goal_norm(k.yg - k.y0, k.xdg - k.xd0) + (jp.replay_ok ? 0.0 : 10.0);
+      const double score = goal_norm(k.yg - k.y0, k.xdg - k.xd0, run.config.robot) + (jp.replay_ok ? 0.0 : 10.0);
       if (score > best_score) {
         best_score = score;
         best = int(t);
@@ -356,7 +358,7 @@ std::string write_fig5(const EvalRun& run, std::size_t solver, int task, int mar
   if (task < 0 || std::size_t(task) >= run.tasks.size()) return "no task";
   const Result& rm = run.at(std::size_t(task), std::size_t(margin_cell), solver);
   const Result& rp = run.at(std::size_t(task), std::size_t(plain_cell), solver);
-  const ReplayTrace tm = replay_trace(rm.plan, run.config.sim), tp = replay_trace(rp.plan, run.config.sim);
+  const ReplayTrace tm = replay_trace(rm.plan, run.config.robot.params), tp = replay_trace(rp.plan, run.config.robot.params);
   try {
     write_trace(tm, rm.plan, dir + "/fig5_margin");
     write_trace(tp, rp.plan, dir + "/fig5_no_margin");

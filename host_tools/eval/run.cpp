@@ -18,7 +18,7 @@
 namespace fmp::eval {
 
 Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
-                       const sim::Params& sim, bool closed_loop) {
+                       const robot::Model& robot, bool closed_loop) {
   const PlannerSettings<double> settings = cell_settings(c, epsilon);
   Result r;
   if (s == SolverKind::sqp) {
@@ -31,8 +31,8 @@ Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilo
     r.solver_status = p.ipopt_status;
     r.solve_us = p.solve_us;
   }
-  r.judgement = judge(r.plan, r.plan.status == Status::solved, t.yg, t.xdg, sim);
-  if (closed_loop && s == SolverKind::sqp) r.loop = run_closed_loop(t, c, epsilon, sim);
+  r.judgement = judge(r.plan, r.plan.status == Status::solved, t.yg, t.xdg, robot);
+  if (closed_loop && s == SolverKind::sqp) r.loop = run_closed_loop(t, c, epsilon, robot);
   return r;
 }
 
@@ -140,7 +140,7 @@ void solve_task(EvalRun& run, const EvalConfig& config, const std::vector<Task>&
   for (std::size_t c = 0; c < config.cells.size(); ++c)
     for (std::size_t s = 0; s < config.solvers.size(); ++s)
       run.results[run.index(t, c, s)] =
-          solve_and_judge(tasks[t], config.cells[c], config.solvers[s], config.epsilon, config.ipopt, config.sim,
+          solve_and_judge(tasks[t], config.cells[c], config.solvers[s], config.epsilon, config.ipopt, config.robot,
                           config.closed_loop);
 }
 
@@ -207,12 +207,14 @@ void decide_ground_truth(EvalRun& run, const EvalConfig& config) {
     if (std::find(horizons.begin(), horizons.end(), c.horizon) == horizons.end()) horizons.push_back(c.horizon);
   for (int h : horizons)
     for (std::size_t t = 0; t < run.tasks.size(); ++t) run.truth_done[t * stride + std::size_t(h)] = true;
+  feasibility::Settings settings = config.feasibility;
+  settings.robot = config.robot;
   parallel_tasks(run.tasks.size() * horizons.size(), config.threads, [&](std::size_t k) {
     const std::size_t t = k / horizons.size();
     const int h = horizons[k % horizons.size()];
     const Task& task = run.tasks[t];
     run.truth[t * stride + std::size_t(h)] =
-        feasibility::decide(task.y0, task.xd0, task.yg, task.xdg, h, config.feasibility);
+        feasibility::decide(task.y0, task.xd0, task.yg, task.xdg, h, settings);
   });
   for (std::size_t t = 0; t < run.tasks.size(); ++t)
     for (std::size_t c = 0; c < config.cells.size(); ++c)
@@ -220,7 +222,7 @@ void decide_ground_truth(EvalRun& run, const EvalConfig& config) {
         Result& r = run.results[run.index(t, c, s)];
         const Task& task = run.tasks[t];
         r.loss = classify_loss(r.judgement, *run.truth_of(t, config.cells[c].horizon), config.cells[c],
-                               config.epsilon, task.y0, task.xd0, task.yg, task.xdg, config.sim);
+                               config.epsilon, task.y0, task.xd0, task.yg, task.xdg, config.robot);
       }
   run.truth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -228,10 +230,15 @@ void decide_ground_truth(EvalRun& run, const EvalConfig& config) {
 }  // namespace
 
 EvalRun run_evaluation(const EvalConfig& config) {
-  return run_evaluation(config, draw_tasks(config.tasks, config.seed));
+  return run_evaluation(config, draw_tasks(config.tasks, config.seed, config.robot));
 }
 
 EvalRun run_evaluation(const EvalConfig& config, const std::vector<Task>& tasks) {
+  // The planners are compiled with this build's models: judging them by another robot's
+  // simulator would measure nothing.
+  if (config.robot.hash != models::FailureMarginModel::robot.hash)
+    throw std::runtime_error("the robot " + config.robot.name + " is not the one this build's models were trained for (" +
+                             models::FailureMarginModel::robot.name + ")");
   for (SolverKind s : config.solvers)
     if (s == SolverKind::ipopt && !ipopt_available())
       throw std::runtime_error("the Ipopt solver is not available in this build");

@@ -5,13 +5,12 @@
 #include <cmath>
 #include <cstring>
 
+#include "fmp/models/failure_margin.hpp"
 #include "planning/planning.hpp"
 
 namespace fmp::feasibility {
 
 namespace {
-
-using Box = sim::Box;
 
 std::uint64_t splitmix(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -33,25 +32,31 @@ std::uint64_t task_key(double y0, double xd0, double yg, double xdg, int horizon
   return key;
 }
 
-constexpr double kAlphaRange = Box::alpha_max - Box::alpha_min;
-constexpr double kDlRange = Box::dL_max - Box::dL_min;
-// From v in [0, 1] to the action box (clamped: rounding must not step outside it).
-double to_alpha(double v) { return std::clamp(Box::alpha_min + kAlphaRange * v, Box::alpha_min, Box::alpha_max); }
-double to_dl(double v) { return std::clamp(Box::dL_min + kDlRange * v, Box::dL_min, Box::dL_max); }
+// Actions as v in [0, 1]: from v to the robot's action box and back (clamped: rounding must not
+// step outside it).
+struct ActionScale {
+  Range alpha, dL;
+  explicit ActionScale(const robot::Model& r) : alpha(r.alpha), dL(r.dL) {}
+  double to_alpha(double v) const { return std::clamp(alpha.lo + (alpha.hi - alpha.lo) * v, alpha.lo, alpha.hi); }
+  double to_dl(double v) const { return std::clamp(dL.lo + (dL.hi - dL.lo) * v, dL.lo, dL.hi); }
+  double from_alpha(double a) const { return std::clamp((a - alpha.lo) / (alpha.hi - alpha.lo), 0.0, 1.0); }
+  double from_dl(double d) const { return std::clamp((d - dL.lo) / (dL.hi - dL.lo), 0.0, 1.0); }
+};
 
 // One task's search: actions as v in [0, 1]^(2N), (alpha_0, dL_0, alpha_1, ...) scaled to the box.
 struct Search {
   const Settings& s;
   double y0, xd0, yg, xdg;
   int N;
+  ActionScale scale;
   long steps = 0;
 
   void actions(const Eigen::VectorXd& v, std::vector<double>& alpha, std::vector<double>& dL) const {
     alpha.resize(std::size_t(N));
     dL.resize(std::size_t(N));
     for (int n = 0; n < N; ++n) {
-      alpha[std::size_t(n)] = to_alpha(v(2 * n));
-      dL[std::size_t(n)] = to_dl(v(2 * n + 1));
+      alpha[std::size_t(n)] = scale.to_alpha(v(2 * n));
+      dL[std::size_t(n)] = scale.to_dl(v(2 * n + 1));
     }
   }
   // Goal error in units of the tolerance (|r_i| <= 1: within it); false if the rollout fails.
@@ -59,8 +64,8 @@ struct Search {
     std::vector<double> alpha, dL;
     actions(v, alpha, dL);
     double yN = 0, xdN = 0;
-    if (!rollout(s.sim, y0, xd0, alpha, dL, yN, xdN, &steps)) return false;
-    r << (yN - yg) / s.tolerance_y, (xdN - xdg) / s.tolerance_xd;
+    if (!rollout(s.robot, y0, xd0, alpha, dL, yN, xdN, &steps)) return false;
+    r << (yN - yg) / s.robot.goal_tolerance_y, (xdN - xdg) / s.robot.goal_tolerance_xd;
     if (y) *y = yN;
     if (xd) *xd = xdN;
     return true;
@@ -111,8 +116,6 @@ struct Search {
   }
 };
 
-bool state_in_box(double y, double xd) { return Box::contains_state(y, xd); }
-
 }  // namespace
 
 const char* to_string(Verdict v) {
@@ -129,25 +132,32 @@ std::string validate(const Settings& s) {
   if (s.random_seeds < 0) return "random_seeds must be >= 0";
   if (s.lm_iterations < 1) return "lm_iterations must be >= 1";
   if (s.first_step_grid_alpha < 2 || s.first_step_grid_dl < 2) return "the first-step grid needs >= 2 points per axis";
-  if (!(s.tolerance_y > 0) || !(s.tolerance_xd > 0)) return "the goal tolerances must be positive";
-  const char* sim = s.sim.validate();
+  if (!(s.robot.goal_tolerance_y > 0) || !(s.robot.goal_tolerance_xd > 0)) return "the goal tolerances must be positive";
+  if (!(s.robot.alpha.lo < s.robot.alpha.hi) || !(s.robot.dL.lo < s.robot.dL.hi) || !(s.robot.y.lo < s.robot.y.hi) ||
+      !(s.robot.xd.lo < s.robot.xd.hi))
+    return "the robot's box is empty";
+  const char* sim = s.robot.params.validate();
   if (sim != nullptr && *sim != '\0') return std::string("sim: ") + sim;
+  // The planner's seeds come from the models compiled in: they must be this robot's.
+  if (s.planner_seeds && s.robot.hash != models::FailureMarginModel::robot.hash)
+    return "planner seeds need models trained for " + s.robot.name + ", but this build's are for " +
+           models::FailureMarginModel::robot.name;
   return "";
 }
 
-bool rollout(const sim::Params& p, double y0, double xd0, const std::vector<double>& alpha,
+bool rollout(const robot::Model& robot, double y0, double xd0, const std::vector<double>& alpha,
              const std::vector<double>& dL, double& y, double& xd, long* steps) {
   y = y0;
   xd = xd0;
   const std::size_t N = alpha.size();
   for (std::size_t n = 0; n < N; ++n) {
-    if (!Box::contains(y, xd, alpha[n], dL[n])) return false;  // the planner's box: states and actions
-    const sim::StepResult r = sim::step(p, y, xd, alpha[n], dL[n]);
+    if (!robot.contains(y, xd, alpha[n], dL[n])) return false;  // the planner's box: states and actions
+    const sim::StepResult r = sim::step(robot.params, y, xd, alpha[n], dL[n]);
     if (steps) ++*steps;
     if (r.status != sim::StepStatus::valid) return false;
     y = r.y1;
     xd = r.xd1;
-    if (n + 1 < N && !state_in_box(y, xd)) return false;
+    if (n + 1 < N && !robot.contains_state(y, xd)) return false;
   }
   return true;
 }
@@ -157,10 +167,13 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
   if (horizon < 1 || horizon > host::kMaxHorizon) throw std::invalid_argument("horizon must be 1..6");
   const std::string bad = validate(settings);
   if (!bad.empty()) throw std::invalid_argument("feasibility settings: " + bad);
-  Search S{settings, y0, xd0, yg, xdg, horizon};
+  Search S{settings, y0, xd0, yg, xdg, horizon, ActionScale(settings.robot)};
+  const robot::Model& robot = settings.robot;
+  const ActionScale& scale = S.scale;
 
-  // Certificates about the first step. The foot must be above the ground at the apex.
-  if (y0 <= std::cos(Box::alpha_max)) {
+  // Certificates about the first step. The foot must be above the ground at the apex for the
+  // widest leg angle (the lowest touchdown height).
+  if (y0 <= std::cos(std::max(std::fabs(robot.alpha.lo), std::fabs(robot.alpha.hi)))) {
     out.verdict = Verdict::below_touchdown_height;
     return out;
   }
@@ -174,8 +187,8 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
       for (int j = 0; j < nl; ++j) {
         const double va = double(i) / (na - 1), vl = double(j) / (nl - 1);
         double y = 0, xd = 0;
-        if (rollout(settings.sim, y0, xd0, {to_alpha(va)}, {to_dl(vl)}, y, xd, &S.steps) &&
-            (horizon == 1 || state_in_box(y, xd)))
+        if (rollout(robot, y0, xd0, {scale.to_alpha(va)}, {scale.to_dl(vl)}, y, xd, &S.steps) &&
+            (horizon == 1 || robot.contains_state(y, xd)))
           first.emplace_back(va, vl);
       }
   }
@@ -197,8 +210,8 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
         if (int(p.alpha.size()) != horizon) continue;
         Eigen::VectorXd v(2 * horizon);
         for (int n = 0; n < horizon; ++n) {
-          v(2 * n) = std::clamp((p.alpha[std::size_t(n)] - Box::alpha_min) / kAlphaRange, 0.0, 1.0);
-          v(2 * n + 1) = std::clamp((p.dL[std::size_t(n)] - Box::dL_min) / kDlRange, 0.0, 1.0);
+          v(2 * n) = scale.from_alpha(p.alpha[std::size_t(n)]);
+          v(2 * n + 1) = scale.from_dl(p.dL[std::size_t(n)]);
         }
         if (!v.allFinite()) continue;
         seeds.push_back(v);
@@ -233,11 +246,11 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
     for (int tries = 0, valid = 0; tries < 40 && valid < (greedy ? 8 : 1); ++tries) {
       const double va = unit(rng), vl = unit(rng);
       double ty = 0, txd = 0;
-      if (!rollout(settings.sim, y, xd, {to_alpha(va)}, {to_dl(vl)}, ty, txd, &S.steps) ||
-          (n + 1 < horizon && !state_in_box(ty, txd)))
+      if (!rollout(robot, y, xd, {scale.to_alpha(va)}, {scale.to_dl(vl)}, ty, txd, &S.steps) ||
+          (n + 1 < horizon && !robot.contains_state(ty, txd)))
         continue;
       ++valid;
-      const double e = std::pow((ty - yg) / settings.tolerance_y, 2) + std::pow((txd - xdg) / settings.tolerance_xd, 2);
+      const double e = std::pow((ty - yg) / robot.goal_tolerance_y, 2) + std::pow((txd - xdg) / robot.goal_tolerance_xd, 2);
       if (!found || e < best) {
         best = e;
         v(2 * n) = va;
@@ -257,8 +270,8 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
     v(0) = a0(0);
     v(1) = a0(1);
     double y = 0, xd = 0;
-    bool alive = rollout(settings.sim, y0, xd0, {to_alpha(v(0))}, {to_dl(v(1))}, y, xd, &S.steps) &&
-                 (horizon == 1 || state_in_box(y, xd));
+    bool alive = rollout(robot, y0, xd0, {scale.to_alpha(v(0))}, {scale.to_dl(v(1))}, y, xd, &S.steps) &&
+                 (horizon == 1 || robot.contains_state(y, xd));
     for (int n = 1; n < prefix && alive; ++n) alive = random_step(y, xd, n, greedy, v, y, xd);
     if (alive && prefix < horizon && settings.planner_seeds) {
       PlannerSettings<double> ps;
@@ -271,11 +284,11 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
       for (int n = prefix; n < horizon && alive; ++n) {
         if (planned) {
           const double pa = p.alpha[std::size_t(n - prefix)], pl = p.dL[std::size_t(n - prefix)];
-          const double va = std::isfinite(pa) ? std::clamp((pa - Box::alpha_min) / kAlphaRange, 0.0, 1.0) : 0.5;
-          const double vl = std::isfinite(pl) ? std::clamp((pl - Box::dL_min) / kDlRange, 0.0, 1.0) : 0.5;
+          const double va = std::isfinite(pa) ? scale.from_alpha(pa) : 0.5;
+          const double vl = std::isfinite(pl) ? scale.from_dl(pl) : 0.5;
           double ny = 0, nxd = 0;
-          planned = rollout(settings.sim, y, xd, {to_alpha(va)}, {to_dl(vl)}, ny, nxd, &S.steps) &&
-                    (n + 1 == horizon || state_in_box(ny, nxd));
+          planned = rollout(robot, y, xd, {scale.to_alpha(va)}, {scale.to_dl(vl)}, ny, nxd, &S.steps) &&
+                    (n + 1 == horizon || robot.contains_state(ny, nxd));
           if (planned) {
             v(2 * n) = va;
             v(2 * n + 1) = vl;

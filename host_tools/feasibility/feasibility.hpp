@@ -3,7 +3,7 @@
 //
 //   feasible                a witness sequence was found; it is replayed and checked, so the
 //                           verdict cannot be wrong
-//   below_touchdown_height  y0 <= cos(alpha_max): the foot is already at the ground at the
+//   below_touchdown_height  y0 <= cos(widest alpha): the foot is already at the ground at the
 //                           apex for every leg angle in the box, so no first step is valid
 //   no_valid_first_action   no action of a grid over the action box gives a valid first step
 //                           (with its apex in the state box when N > 1), nor of a grid five
@@ -12,8 +12,8 @@
 //                           search may have missed it (see docs/design-notes.md for how often)
 //
 // Validity is the evaluation's: every step valid in the simulator and every intermediate apex
-// s_1..s_{N-1} in the state box (the planner's own constraints); the goal tolerance is
-// |y_N - y_g| <= 0.01, |xd_N - xd_g| <= 0.02 (fmp::eval::kGoalTolerance*).
+// s_1..s_{N-1} in the state box (the planner's own constraints); the goal tolerance is the
+// robot's (the paper's: |y_N - y_g| <= 0.01, |xd_N - xd_g| <= 0.02).
 //
 // The search: seeds from the learned planner (with and without margins, both objectives) and
 // from seeded random valid rollouts, each refined by Levenberg-Marquardt on the goal error of
@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "robot/description.hpp"
 #include "sim/aslip.hpp"
 
 namespace fmp::feasibility {
@@ -35,9 +36,9 @@ struct Settings {
   int random_seeds = 256;     // random seeds refined after the planner's (see docs/design-notes.md)
   int lm_iterations = 30;     // Levenberg-Marquardt iterations per seed
   int first_step_grid_alpha = 49, first_step_grid_dl = 21;  // the first-step grid (then 5x finer)
-  double tolerance_y = 0.01, tolerance_xd = 0.02;
-  bool planner_seeds = true;  // seed with the learned planner's plans
-  sim::Params sim{};
+  bool planner_seeds = true;  // seed with the learned planner's plans (needs models of this robot)
+  // The robot: its simulator, state-action box and goal tolerance.
+  robot::Model robot = robot::paper_model();
 };
 // Empty if valid, otherwise which field is wrong and why.
 std::string validate(const Settings& s);
@@ -57,7 +58,7 @@ Result decide(double y0, double xd0, double yg, double xdg, int horizon, const S
 
 // Replays `alpha`, `dL` from (y0, xd0): true if every step is valid and s_1..s_{N-1} are in the
 // state box; the final apex goes to (y, xd).
-bool rollout(const sim::Params& p, double y0, double xd0, const std::vector<double>& alpha,
+bool rollout(const robot::Model& robot, double y0, double xd0, const std::vector<double>& alpha,
              const std::vector<double>& dL, double& y, double& xd, long* steps = nullptr);
 
 }  // namespace fmp::feasibility

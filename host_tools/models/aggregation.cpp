@@ -20,8 +20,10 @@ struct RuntimeModel {
   static constexpr int param_count = MlpShape<4, Out, Width, 2>::param_count;
   static inline double params[param_count];
   static inline double in_offset[4], in_scale[4], out_offset[Out], out_scale[Out];
+  static inline RobotData robot{};
 
-  static void load(const train::Model& m) {
+  static void load(const train::Model& m, const RobotData& r) {
+    robot = r;
     if (m.inputs != 4 || m.outputs != Out || m.width != Width || m.depth != 2 || m.activation != activation)
       throw std::invalid_argument("aggregation: model shape does not match the planner's network");
     const std::vector<double> p = m.firmware_params();
@@ -33,26 +35,26 @@ struct RuntimeModel {
 };
 
 template <int Width>
-PlannedTasks plan_with(const train::Model& P, const train::Model& M, std::size_t count, double epsilon,
-                       std::uint64_t seed, unsigned threads) {
+PlannedTasks plan_with(const robot::Description& description, const train::Model& P, const train::Model& M,
+                       std::size_t count, double epsilon, std::uint64_t seed, unsigned threads) {
   using PM = RuntimeModel<3, Width, 0>;
   using MM = RuntimeModel<1, Width, 1>;
   using Planner = FootstepPlanner<double, kAggregationHorizon, PM, MM>;
   constexpr int N = kAggregationHorizon;
-  PM::load(P);
-  MM::load(M);
+  PM::load(P, robot::robot_data(description));
+  MM::load(M, robot::robot_data(description));
   {
     PlannerSettings<double> check;
     check.epsilon = epsilon;
     if (validate(check) != Status::solved) throw std::invalid_argument("aggregation: epsilon out of range");
   }
-  using Box = HopperBox<double>;
+  using Box = typename Planner::Box;
   struct Slot {
     bool solved = false, invalid = false;
     Plan<double, N> plan;
   };
   std::vector<Slot> slots(count);
-  const sim::Params sim_params;
+  const sim::Params sim_params = robot::nondimensional(description).params;
   host::parallel_for(count, threads, [&](std::size_t i) {
     thread_local std::unique_ptr<Planner> planner;
     if (!planner) planner = std::make_unique<Planner>();
@@ -61,10 +63,10 @@ PlannedTasks plan_with(const train::Model& P, const train::Model& M, std::size_t
     s.objective = i % 2 == 0 ? PlannerObjective::none : PlannerObjective::state;
     if (planner->setup(s) != Status::solved) return;  // validated above
     auto u = [&](unsigned c) { return data::uniform01(seed, i, c); };
-    const typename Planner::Vec2 s0{Box::y_min + (Box::y_max - Box::y_min) * u(0),
-                                    Box::xd_min + (Box::xd_max - Box::xd_min) * u(1)};
-    const typename Planner::Vec2 goal{Box::y_min + (Box::y_max - Box::y_min) * u(2),
-                                      Box::xd_min + (Box::xd_max - Box::xd_min) * u(3)};
+    const typename Planner::Vec2 s0{Box::y_min() + (Box::y_max() - Box::y_min()) * u(0),
+                                    Box::xd_min() + (Box::xd_max() - Box::xd_min()) * u(1)};
+    const typename Planner::Vec2 goal{Box::y_min() + (Box::y_max() - Box::y_min()) * u(2),
+                                      Box::xd_min() + (Box::xd_max() - Box::xd_min()) * u(3)};
     Slot& slot = slots[i];
     slot.solved = planner->plan(s0, goal, slot.plan) == Status::solved;
     if (!slot.solved) return;
@@ -92,13 +94,14 @@ PlannedTasks plan_with(const train::Model& P, const train::Model& M, std::size_t
 
 }  // namespace
 
-PlannedTasks plan_tasks(const train::Model& return_map, const train::Model& margin, std::size_t count,
-                        double epsilon, std::uint64_t seed, unsigned threads) {
+PlannedTasks plan_tasks(const robot::Description& robot, const train::Model& return_map,
+                        const train::Model& margin, std::size_t count, double epsilon, std::uint64_t seed,
+                        unsigned threads) {
   if (return_map.width != margin.width)
     throw std::invalid_argument("aggregation: P and M must have the same width");
   switch (margin.width) {
-    case 16: return plan_with<16>(return_map, margin, count, epsilon, seed, threads);
-    case 64: return plan_with<64>(return_map, margin, count, epsilon, seed, threads);
+    case 16: return plan_with<16>(robot, return_map, margin, count, epsilon, seed, threads);
+    case 64: return plan_with<64>(robot, return_map, margin, count, epsilon, seed, threads);
     default:
       throw std::invalid_argument("aggregation: width " + std::to_string(margin.width) +
                                   " is not supported (16 or 64)");

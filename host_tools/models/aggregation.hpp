@@ -8,6 +8,7 @@
 
 #include "data/dataset.hpp"
 #include "fmp/footstep_planner.hpp"
+#include "robot/description.hpp"
 #include "train/model.hpp"
 
 namespace fmp::models {
@@ -24,11 +25,13 @@ struct PlannedTasks {
   std::vector<data::Pair> pairs;      // (s_n, a_n) of every solved plan, in task order
 };
 
-// Plans `count` tasks (s_0 and goal uniform in the state box, task i drawn from (seed, i)) with
-// margin threshold `epsilon`, objective alternating none/state by task, through P and M.
+// Plans `count` tasks (s_0 and goal uniform in the robot's state box, task i drawn from
+// (seed, i)) with margin threshold `epsilon`, objective alternating none/state by task, through
+// P and M, and judges each plan with the robot's simulator.
 // Supports the architectures the pipeline trains: depth 2, tanh, width 16 or 64; throws
 // std::invalid_argument for others. Deterministic for any thread count.
-PlannedTasks plan_tasks(const train::Model& return_map, const train::Model& margin, std::size_t count,
-                        double epsilon, std::uint64_t seed, unsigned threads);
+PlannedTasks plan_tasks(const robot::Description& robot, const train::Model& return_map,
+                        const train::Model& margin, std::size_t count, double epsilon, std::uint64_t seed,
+                        unsigned threads);
 
 }  // namespace fmp::models

@@ -70,6 +70,7 @@ std::vector<std::pair<std::string, std::string>> provenance(const PipelineConfig
                            : "; not the " + std::to_string(ds.planned_count) + " planner-driven that follow them";
   std::vector<std::pair<std::string, std::string>> p = {
       {"pipeline", "host_tools/models (issue 3), configuration '" + c.name + "'"},
+      {"robot", robot::identify(c.robot)},
       {"seed", std::to_string(c.seed)},
       {"samples", std::to_string(with_planned ? ds.size() : ds.size() - ds.planned_count) + " (" +
                       std::to_string(ds.uniform_count) + " uniform + " +
@@ -81,7 +82,7 @@ std::vector<std::pair<std::string, std::string>> provenance(const PipelineConfig
       {"test_weighted_rms", fmt(r.test.weighted_rms_total)},
       {"project_version", FMP_VERSION}};
   if (c.aggregation_rounds > 0)
-    p.insert(p.begin() + 3, {"aggregation", std::to_string(c.aggregation_rounds) + " rounds at eps " +
+    p.insert(p.begin() + 4, {"aggregation", std::to_string(c.aggregation_rounds) + " rounds at eps " +
                                                 fmt(c.aggregation_epsilon) + " (horizon " +
                                                 std::to_string(kAggregationHorizon) + ")"});
   return p;
@@ -160,7 +161,7 @@ MarginQuality choose_epsilon(const std::vector<MarginQuality>& curve, double tar
 
 PipelineResult run_pipeline(const PipelineConfig& c) {
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Params params;
+  const robot::Model robot = robot::nondimensional(c.robot);
   PipelineResult res;
   std::filesystem::create_directories(c.out_dir);
   auto log = [&](const std::string& s) {
@@ -176,9 +177,9 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
   const std::size_t aggregated =
       c.aggregation_rounds > 0 ? static_cast<std::size_t>(c.aggregation_fraction * double(c.samples)) : 0;
   data::Dataset& ds = res.training_data;
-  ds = data::sample_uniform(c.samples - boundary - aggregated, c.seed, params, c.threads);
-  data::add_boundary_samples(ds, boundary, c.bisections, params, c.threads);
-  data::label_margins(ds, c.threads);
+  ds = data::sample_uniform(c.samples - boundary - aggregated, c.seed, robot, c.threads);
+  data::add_boundary_samples(ds, boundary, c.bisections, robot, c.threads);
+  data::label_margins(ds, robot.margin_weights, c.threads);
   {
     const auto n = ds.counts();
     log("data: " + std::to_string(ds.size()) + " samples (" + std::to_string(ds.uniform_count) + " uniform, " +
@@ -186,7 +187,7 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
   }
 
   // Fresh uniform samples, never trained on, judge every round's models.
-  const data::Dataset test = data::sample_uniform(c.test_samples, c.seed * 7919 + 104729, params, c.threads);
+  const data::Dataset test = data::sample_uniform(c.test_samples, c.seed * 7919 + 104729, robot, c.threads);
   const Eigen::MatrixXd Xt = to_matrix(test.inputs, all_rows(test.size()));
   std::vector<bool> truth(test.size());
   for (std::size_t i = 0; i < test.size(); ++i) truth[i] = test.valid(i);
@@ -242,7 +243,7 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
     if (c.heldout_tasks > 0) {
       const std::uint64_t heldout_seed = c.seed * 0x9E3779B97F4A7C15ULL + 0xA66;
       const PlannedTasks h =
-          plan_tasks(res.return_map.model, res.margin.model, c.heldout_tasks, plan_epsilon, heldout_seed, c.threads);
+          plan_tasks(c.robot, res.return_map.model, res.margin.model, c.heldout_tasks, plan_epsilon, heldout_seed, c.threads);
       q.heldout_tasks = h.tasks;
       q.heldout_solved = h.solved;
       q.heldout_invalid = h.invalid;
@@ -250,7 +251,7 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
       bool chosen = false;
       for (double e : c.calibration_epsilons) {
         const PlannedTasks t = e == plan_epsilon ? h
-                                                 : plan_tasks(res.return_map.model, res.margin.model, c.heldout_tasks,
+                                                 : plan_tasks(c.robot, res.return_map.model, res.margin.model, c.heldout_tasks,
                                                               e, heldout_seed, c.threads);
         double worst = 0;
         for (int o = 0; o < 2; ++o)
@@ -295,7 +296,7 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
     // that solves almost nothing ends the round with what it has).
     constexpr std::size_t kChunk = 1000;
     for (std::size_t chunk = 0; anchors.size() < anchors_wanted && chunk < 64; ++chunk) {
-      const PlannedTasks t = plan_tasks(res.return_map.model, res.margin.model, kChunk, c.aggregation_epsilon,
+      const PlannedTasks t = plan_tasks(c.robot, res.return_map.model, res.margin.model, kChunk, c.aggregation_epsilon,
                                         (c.seed * 1000003ULL + static_cast<std::uint64_t>(round)) * 4099ULL + chunk,
                                         c.threads);
       q.aggregation_tasks += t.tasks;
@@ -307,9 +308,9 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
       }
     }
     q.anchors = anchors.size();
-    q.anchors_failed = data::add_anchored_samples(ds, anchors, c.bisections, params, c.threads);
+    q.anchors_failed = data::add_anchored_samples(ds, anchors, c.bisections, robot, c.threads);
     aggregated_so_far += anchors.size() * per_anchor;
-    data::label_margins(ds, c.threads);
+    data::label_margins(ds, robot.margin_weights, c.threads);
     log("aggregation round " + std::to_string(round) + ": " + std::to_string(anchors.size()) + " planned pairs from " +
         std::to_string(q.aggregation_solved) + " solved of " + std::to_string(q.aggregation_tasks) + " tasks, " +
         std::to_string(q.anchors_failed) + " of them fail in the simulator");
@@ -317,10 +318,10 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
     judge_round(q);
     res.rounds.push_back(q);
   }
-  data::save_dataset(c.out_dir + "/data", ds, params);
+  data::save_dataset(c.out_dir + "/data", ds, c.robot);
   if (c.compare_uniform_only) {
-    data::Dataset du = data::sample_uniform(c.samples, c.seed, params, c.threads);
-    data::label_margins(du, c.threads);
+    data::Dataset du = data::sample_uniform(c.samples, c.seed, robot, c.threads);
+    data::label_margins(du, robot.margin_weights, c.threads);
     log("training M on uniform-only data of the same size, for comparison");
     auto cfg = c.margin;
     cfg.threads = static_cast<int>(c.threads);
@@ -367,6 +368,9 @@ PipelineResult run_pipeline(const PipelineConfig& c) {
     p.input_names = {"y", "xd", "alpha", "dL"};
     p.output_names = {"dx", "y1", "xd1"};
     p.provenance = provenance(c, ds, res.return_map, false);
+    p.robot = robot::robot_data(c.robot);
+    p.robot_name = c.robot.name;
+    p.robot_source = "description '" + c.robot.name + "' version " + std::to_string(c.robot.version);
     codegen::ExportOptions m = p;
     m.struct_name = "FailureMarginModel";
     m.model_name = "failure_margin";

@@ -24,13 +24,20 @@ std::string num(double v, int digits = 4) {
   return b;
 }
 
-// Grid of the paper's slices: y = 1.05, dL = 0.05, alpha across, xd up.
+// Grid of the paper's slices (for its robot y = 1.05, dL = 0.05): alpha across the action
+// box, xd up the state box, at the same relative height and extension for any robot.
 constexpr int kNa = 121, kNx = 101;
-double grid_alpha(int i) { return -0.6 + 1.2 * i / (kNa - 1); }
-double grid_xd(int j) { return -1.0 + 2.0 * j / (kNx - 1); }
+struct Slice {
+  double y, dL;
+  Range alpha, xd;
+  explicit Slice(const robot::Model& m)
+      : y(m.y.lo + 0.625 * (m.y.hi - m.y.lo)), dL(m.dL.mid()), alpha(m.alpha), xd(m.xd) {}
+  double grid_alpha(int i) const { return alpha.lo + (alpha.hi - alpha.lo) * i / (kNa - 1); }
+  double grid_xd(int j) const { return xd.lo + (xd.hi - xd.lo) * j / (kNx - 1); }
+};
 
 // Zero crossings of a grid field along grid edges (linear interpolation): the bold contour.
-void zero_contour(const std::vector<double>& f, std::ostream& out) {
+void zero_contour(const Slice& sl, const std::vector<double>& f, std::ostream& out) {
   auto at = [&](int i, int j) { return f[static_cast<std::size_t>(j * kNa + i)]; };
   for (int j = 0; j < kNx; ++j)
     for (int i = 0; i < kNa; ++i) {
@@ -39,14 +46,14 @@ void zero_contour(const std::vector<double>& f, std::ostream& out) {
         const double b = at(i + 1, j);
         if ((a >= 0) != (b >= 0) && std::isfinite(a) && std::isfinite(b)) {
           const double t = a / (a - b);
-          out << grid_alpha(i) + t * (grid_alpha(i + 1) - grid_alpha(i)) << ' ' << grid_xd(j) << '\n';
+          out << sl.grid_alpha(i) + t * (sl.grid_alpha(i + 1) - sl.grid_alpha(i)) << ' ' << sl.grid_xd(j) << '\n';
         }
       }
       if (j + 1 < kNx) {
         const double b = at(i, j + 1);
         if ((a >= 0) != (b >= 0) && std::isfinite(a) && std::isfinite(b)) {
           const double t = a / (a - b);
-          out << grid_alpha(i) << ' ' << grid_xd(j) + t * (grid_xd(j + 1) - grid_xd(j)) << '\n';
+          out << sl.grid_alpha(i) << ' ' << sl.grid_xd(j) + t * (sl.grid_xd(j + 1) - sl.grid_xd(j)) << '\n';
         }
       }
     }
@@ -61,14 +68,16 @@ int gnuplot(const std::string& script_path) {
 void write_report(const PipelineConfig& c, const PipelineResult& r) {
   const std::string dir = c.out_dir;
   // ---- slices
-  const sim::Params params;
+  const robot::Model robot = robot::nondimensional(c.robot);
+  const sim::Params& params = robot.params;
+  const Slice sl(robot);
   std::vector<data::Pair> valid, invalid;
   for (std::size_t i = 0; i < r.training_data.size(); ++i)
     (r.training_data.valid(i) ? valid : invalid).push_back(r.training_data.inputs[i]);
-  const data::ClassDistance to_valid(valid), to_invalid(invalid);
+  const data::ClassDistance to_valid(valid, robot.margin_weights), to_invalid(invalid, robot.margin_weights);
   Eigen::MatrixXd G(kNa * kNx, 4);
   for (int j = 0; j < kNx; ++j)
-    for (int i = 0; i < kNa; ++i) G.row(j * kNa + i) << 1.05, grid_xd(j), grid_alpha(i), 0.05;
+    for (int i = 0; i < kNa; ++i) G.row(j * kNa + i) << sl.y, sl.grid_xd(j), sl.grid_alpha(i), sl.dL;
   const Eigen::MatrixXd Pm = r.return_map.model.predict(G), Mm = r.margin.model.predict(G);
   std::vector<double> truth_margin(G.rows()), learned_margin(G.rows());
   {
@@ -77,7 +86,7 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
     for (int j = 0; j < kNx; ++j) {
       for (int i = 0; i < kNa; ++i) {
         const Eigen::Index k = j * kNa + i;
-        const data::Pair x{1.05, grid_xd(j), grid_alpha(i), 0.05};
+        const data::Pair x{sl.y, sl.grid_xd(j), sl.grid_alpha(i), sl.dL};
         const auto s = sim::step(params, x[0], x[1], x[2], x[3]);
         const bool ok = s.status == sim::StepStatus::valid;
         const double tm = ok ? to_invalid.distance(x) : -to_valid.distance(x);
@@ -93,8 +102,8 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
   }
   {
     std::ofstream zt(dir + "/zero_true.dat"), zl(dir + "/zero_learned.dat");
-    zero_contour(truth_margin, zt);
-    zero_contour(learned_margin, zl);
+    zero_contour(sl, truth_margin, zt);
+    zero_contour(sl, learned_margin, zl);
   }
   {
     std::ofstream q(dir + "/margin_quality.dat");
@@ -111,7 +120,7 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
     g << "set terminal pngcairo size 1400,560 font ',10'\n"
       << "cd '" << dir << "'\n"
       << "set output 'slice_margin.png'\n"
-      << "set multiplot layout 1,2 title 'Failure margin at y = 1.05, dL = 0.05 (bold: zero contour)'\n"
+      << "set multiplot layout 1,2 title 'Failure margin at y = " << num(sl.y, 3) << ", dL = " << num(sl.dL, 3) << " (bold: zero contour)'\n"
       << "set xlabel 'alpha [rad]'; set ylabel 'xd'; set xrange [-0.6:0.6]; set yrange [-1:1]\n"
       << "set palette defined (-1 '#b2182b', 0 'white', 1 '#2166ac'); set cbrange [-0.3:0.3]\n"
       << "set title 'ground truth (simulator + k-d trees)'\n"
@@ -122,7 +131,7 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
       << "unset multiplot\n"
       << "set terminal pngcairo size 1500,900 font ',10'\n"
       << "set output 'slice_return_map.png'\n"
-      << "set multiplot layout 2,3 title 'Return map at y = 1.05, dL = 0.05: simulator (top) and learned P (bottom)'\n"
+      << "set multiplot layout 2,3 title 'Return map at y = " << num(sl.y, 3) << ", dL = " << num(sl.dL, 3) << ": simulator (top) and learned P (bottom)'\n"
       << "set palette rgb 33,13,10; set autoscale cb\n"
       << "set title 'dx'; plot 'slice.dat' using 1:2:5 with image notitle\n"
       << "set title \"y'\"; plot 'slice.dat' using 1:2:6 with image notitle\n"

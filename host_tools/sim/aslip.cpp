@@ -224,14 +224,6 @@ const char* Params::validate() const {
   return "";
 }
 
-bool Box::contains(double y, double xd, double alpha, double dL) {
-  return contains_state(y, xd) && alpha >= alpha_min && alpha <= alpha_max && dL >= dL_min &&
-         dL <= dL_max;
-}
-bool Box::contains_state(double y, double xd) {
-  return y >= y_min && y <= y_max && xd >= xd_min && xd <= xd_max;
-}
-
 const char* to_string(StepStatus s) {
   switch (s) {
     case StepStatus::valid: return "valid";
@@ -276,7 +268,6 @@ StepResult step(const Params& p, double y, double xd, double alpha, double dL,
     res.status = StepStatus::bad_input;
     return res;
   }
-  res.outside_box = !Box::contains(y, xd, alpha, dL);
   Recorder rec{traj, traj.t0};
   const double x0 = traj.x0, t0 = traj.t0;
   const double sa = std::sin(alpha), ca = std::cos(alpha);

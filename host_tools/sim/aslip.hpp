@@ -48,15 +48,8 @@ struct Params {
   const char* validate() const;
 };
 
-// The state-action box of spec §2.
-struct Box {
-  static constexpr double y_min = 0.8, y_max = 1.2;
-  static constexpr double xd_min = -1.0, xd_max = 1.0;
-  static constexpr double alpha_min = -0.6, alpha_max = 0.6;
-  static constexpr double dL_min = -0.05, dL_max = 0.15;
-  static bool contains(double y, double xd, double alpha, double dL);
-  static bool contains_state(double y, double xd);
-};
+// The state-action box is the robot's, not the simulator's: robot::Model (robot/description.hpp).
+// The simulator simulates any finite input.
 
 enum class Phase : std::uint8_t { flight_down = 0, compression = 1, extension = 2, flight_up = 3 };
 const char* to_string(Phase p);
@@ -72,7 +65,6 @@ struct TrajectoryPoint {
 
 struct StepResult {
   StepStatus status = StepStatus::bad_input;
-  bool outside_box = false;  // input outside the state-action box (simulated anyway)
   // Next apex relative to this one (valid steps only; NaN otherwise).
   double dx, y1, xd1;
   // Phase durations: flight to touchdown, stance, flight from liftoff to apex.

@@ -133,8 +133,48 @@ class Specific(unittest.TestCase):
     def test_tool_rows(self):
         getattr(self, "rows_" + TOOL.replace(" ", "_"))()
 
+    def check_robot_option(self, base, stdin="", plans=False):
+        """--robot FILE: the committed descriptions, a malformed and an unreadable one (66, naming
+        the file and the field); a tool that plans with the build's models refuses another robot."""
+        paper = os.path.join(SOURCE, "robots", "aslip-paper.json")
+        small = os.path.join(SOURCE, "robots", "small-hopper.json")
+        r = run(base + ["--robot", paper], stdin)
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        with open(paper) as f:
+            desc = json.load(f)
+        del desc["physical"]["mass_kg"]
+        broken = self.path("broken.json", json.dumps(desc))
+        r = run(base + ["--robot", broken], stdin)
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        self.assertIn(broken + ": field 'physical.mass_kg': missing", r.stderr)
+        r = run(base + ["--robot", self.path("absent.json")], stdin)
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        self.assertIn("cannot be read", r.stderr)
+        r = run(base + ["--robot", small], stdin)
+        if plans:
+            self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+            self.assertIn("this build's models were trained for aslip-paper", r.stderr)
+        else:
+            self.assertEqual(r.returncode, EXIT_OK, r.stderr)
+        return r
+
     def rows_aslip_step(self):
         self.check_csv_filter(GOOD_ROW, BAD_ROW)
+        self.check_robot_option([], GOOD_ROW)
+        # --si is the model-unit step of the same robot, scaled: L0 = 0.5 m, sqrt(g L0), sqrt(L0 / g).
+        small = os.path.join(SOURCE, "robots", "small-hopper.json")
+        L, V, T = 0.5, (9.81 * 0.5) ** 0.5, (0.5 / 9.81) ** 0.5
+        model = run(["--robot", small], "1.05,0.3,0.1,0.04\n")
+        si = run(["--robot", small, "--si"], "%r,%r,0.1,%r\n" % (1.05 * L, 0.3 * V, 0.04 * L))
+        self.assertEqual((model.returncode, si.returncode), (EXIT_OK, EXIT_OK), model.stderr + si.stderr)
+        m, s = model.stdout.splitlines()[1].split(","), si.stdout.splitlines()[1].split(",")
+        self.assertEqual(m[0], "valid", model.stdout)
+        self.assertEqual(s[0], m[0])
+        for k, scale in zip(range(1, 7), (L, L, V, T, T, T)):
+            self.assertAlmostEqual(float(s[k]), float(m[k]) * scale, delta=1e-9 * max(1.0, abs(float(s[k]))))
+        # Another robot is another step.
+        paper = run([], "1.05,0.3,0.1,0.04\n")
+        self.assertNotEqual(paper.stdout, model.stdout)
 
     def rows_plan(self):
         self.check_csv_filter("1.05,0.3,1.08,0.6\n", "1.05,0.3,1.08,0.6\n1.05,0.3,nan,0.6\n")
@@ -148,6 +188,7 @@ class Specific(unittest.TestCase):
         self.assertIn(cols["a0_safe"], ("0", "1"), r.stdout)
         r = run(["--time-budget-us", "-5"], stdin="1.05,0.3,1.08,0.6\n")
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.check_robot_option([], "1.05,0.3,1.08,0.6\n", plans=True)
         # A goal just out of the exact planner's reach (Table I task 176, seed 1): infeasible
         # exactly, planned within the goal box with --goal-tolerance.
         task = "y0,xd0,yg,xdg\n1.1380457034814966,-0.3777317264463762,0.88765671538233659,-0.15170260918371481\n"
@@ -175,6 +216,11 @@ class Specific(unittest.TestCase):
         self.assertTrue(r.stdout.splitlines()[1].startswith("feasible,"), r.stdout)
         r = run(["--seeds", "-1"], "")
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        self.check_robot_option(["--horizon", "1"], "1.05,0.3,1.08,0.6\n", plans=True)
+        # Without the planner's seeds the search needs no models: any robot.
+        small = os.path.join(SOURCE, "robots", "small-hopper.json")
+        r = run(["--horizon", "1", "--no-planner-seeds", "--robot", small], "1.0,0.2,1.0,0.2\n")
+        self.assertEqual(r.returncode, EXIT_OK, r.stderr)
 
     def rows_predict(self):
         self.check_csv_filter(GOOD_ROW, BAD_ROW)
@@ -232,6 +278,10 @@ class Specific(unittest.TestCase):
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
         r = run(["--tasks", "1", "--quiet", "--out", "/proc/fmp_no_such_dir"])
         self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+        self.check_robot_option(["--tasks", "1", "--plot", "off", "--quiet", "--threads", "1", "--closed-loop", "off",
+                                 "--ground-truth", "off", "--out", out], plans=True)
+        with open(os.path.join(out, "summary.json")) as f:
+            self.assertEqual(json.load(f)["robot"]["name"], "aslip-paper")
 
     def rows_qp_solve(self):
         good = os.path.join(SOURCE, "tests", "data", "qp", "HS21.txt")

@@ -18,9 +18,12 @@ using namespace fmp;
 using namespace fmp::data;
 
 namespace {
+const robot::Model kPaper = robot::nondimensional(robot::paper());
+// The paper's W (spec §6), written out: the labels must use the robot's weights.
+constexpr std::array<double, 4> kPaperWeights{6.25, 0.25, 0.309, 2.5};
 double weighted_distance(const Pair& a, const Pair& b) {
   double s = 0;
-  for (int d = 0; d < 4; ++d) s += kMarginWeights[d] * (a[d] - b[d]) * (a[d] - b[d]);
+  for (int d = 0; d < 4; ++d) s += kPaperWeights[d] * (a[d] - b[d]) * (a[d] - b[d]);
   return std::sqrt(s);
 }
 // The NpyError a read throws ("no error" / "not an NpyError: ..." otherwise).
@@ -43,23 +46,23 @@ std::string temp_dir(const std::string& name) {
 }  // namespace
 
 TEST_CASE("uniform samples are seeded and independent of the thread count", "[data]") {
-  const sim::Params p;
+  const robot::Model& p = kPaper;
   const Dataset a = sample_uniform(3000, 7, p, 1), b = sample_uniform(3000, 7, p, 2);
   REQUIRE(a.hash() == b.hash());
   const Dataset c = sample_uniform(3000, 8, p, 2);
   REQUIRE(a.hash() != c.hash());
-  for (const auto& x : a.inputs) REQUIRE(sim::Box::contains(x[0], x[1], x[2], x[3]));
+  for (const auto& x : a.inputs) REQUIRE(kPaper.contains(x[0], x[1], x[2], x[3]));
   // Labels follow the simulator.
   for (std::size_t i = 0; i < 50; ++i) {
-    const auto r = sim::step(p, a.inputs[i][0], a.inputs[i][1], a.inputs[i][2], a.inputs[i][3]);
+    const auto r = sim::step(p.params, a.inputs[i][0], a.inputs[i][1], a.inputs[i][2], a.inputs[i][3]);
     REQUIRE(static_cast<int>(a.status[i]) == static_cast<int>(r.status));
     if (a.valid(i)) REQUIRE(a.next[i][1] == r.y1);
   }
 }
 
 TEST_CASE("k-d tree margins agree with a brute-force search", "[data]") {
-  Dataset ds = sample_uniform(1500, 3, sim::Params{}, 2);
-  label_margins(ds, 2);
+  Dataset ds = sample_uniform(1500, 3, kPaper, 2);
+  label_margins(ds, kPaper.margin_weights, 2);
   for (std::size_t i = 0; i < ds.size(); ++i) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < ds.size(); ++j)
@@ -70,7 +73,7 @@ TEST_CASE("k-d tree margins agree with a brute-force search", "[data]") {
 }
 
 TEST_CASE("boundary samples land near the boundary and are deterministic", "[data]") {
-  const sim::Params p;
+  const robot::Model& p = kPaper;
   Dataset a = sample_uniform(4000, 5, p, 1);
   Dataset b = sample_uniform(4000, 5, p, 2);
   add_boundary_samples(a, 2000, 5, p, 1);
@@ -78,7 +81,7 @@ TEST_CASE("boundary samples land near the boundary and are deterministic", "[dat
   REQUIRE(a.size() == 6000);
   REQUIRE(a.adaptive_count == 2000);
   REQUIRE(a.hash() == b.hash());
-  label_margins(a, 2);
+  label_margins(a, kPaper.margin_weights, 2);
   double uniform_abs = 0, adaptive_abs = 0;
   for (std::size_t i = 0; i < a.uniform_count; ++i) uniform_abs += std::fabs(a.margin[i]);
   for (std::size_t i = a.uniform_count; i < a.size(); ++i) adaptive_abs += std::fabs(a.margin[i]);
@@ -95,9 +98,9 @@ TEST_CASE("boundary samples land near the boundary and are deterministic", "[dat
 
 TEST_CASE("datasets round-trip through .npy + JSON and bad files are refused", "[data]") {
   const std::string dir = temp_dir("dataset");
-  Dataset ds = sample_uniform(500, 9, sim::Params{}, 2);
-  label_margins(ds, 2);
-  save_dataset(dir, ds, sim::Params{});
+  Dataset ds = sample_uniform(500, 9, kPaper, 2);
+  label_margins(ds, kPaper.margin_weights, 2);
+  save_dataset(dir, ds, robot::paper());
   const Dataset back = load_dataset(dir);
   REQUIRE(back.hash() == ds.hash());
   REQUIRE(back.seed == 9);
@@ -114,7 +117,7 @@ TEST_CASE("datasets round-trip through .npy + JSON and bad files are refused", "
     }
   }
   SECTION("arrays of different datasets") {
-    Dataset other = sample_uniform(400, 9, sim::Params{}, 2);
+    Dataset other = sample_uniform(400, 9, kPaper, 2);
     write_npy(dir + "/status.npy", other.status.data(), other.size());
     try {
       load_dataset(dir);
@@ -124,7 +127,7 @@ TEST_CASE("datasets round-trip through .npy + JSON and bad files are refused", "
     }
   }
   SECTION("same shape, different content") {
-    Dataset other = sample_uniform(500, 10, sim::Params{}, 2);
+    Dataset other = sample_uniform(500, 10, kPaper, 2);
     write_npy(dir + "/inputs.npy", other.inputs.data()->data(), 500, 4);
     try {
       load_dataset(dir);

@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "../support/spec_box.hpp"
 #include "eval/eval.hpp"
 #include "eval/ipopt_planner.hpp"
 #include "eval/run.hpp"
@@ -98,8 +99,8 @@ TEST_CASE("tasks: deterministic, in the box, independent of the count", "[eval][
     CHECK(a[i].id == int(i));
     CHECK(a[i].y0 == b[i].y0);
     CHECK(a[i].xdg == b[i].xdg);
-    CHECK(sim::Box::contains_state(a[i].y0, a[i].xd0));
-    CHECK(sim::Box::contains_state(a[i].yg, a[i].xdg));
+    CHECK(fmp::test::SpecBox::contains_state(a[i].y0, a[i].xd0));
+    CHECK(fmp::test::SpecBox::contains_state(a[i].yg, a[i].xdg));
     lo_y = std::min({lo_y, a[i].y0, a[i].yg});
     hi_y = std::max({hi_y, a[i].y0, a[i].yg});
     lo_x = std::min({lo_x, a[i].xd0, a[i].xdg});
@@ -260,7 +261,7 @@ TEST_CASE("ground truth: every feasible task is valid or lost for one cause, wit
     CHECK(run.truth_of(t, 4) == nullptr);  // only the cells' horizons
     if (truth->verdict != feasibility::Verdict::feasible) continue;
     double y = 0, xd = 0;
-    CHECK(feasibility::rollout({}, tasks[t].y0, tasks[t].xd0, truth->alpha, truth->dL, y, xd));
+    CHECK(feasibility::rollout(robot::paper_model(), tasks[t].y0, tasks[t].xd0, truth->alpha, truth->dL, y, xd));
     CHECK(within_goal_tolerance(y, xd, tasks[t].yg, tasks[t].xdg));
   }
   cfg.ground_truth = false;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <thread>
 
+#include "../support/spec_box.hpp"
 #include "feasibility/feasibility.hpp"
 
 using namespace fmp;
@@ -20,12 +21,12 @@ void check_witness(double y0, double xd0, double yg, double xdg, const feasibili
   REQUIRE(r.alpha.size() == r.dL.size());
   double y = y0, xd = xd0;
   for (std::size_t n = 0; n < r.alpha.size(); ++n) {
-    CHECK(sim::Box::contains(y, xd, r.alpha[n], r.dL[n]));
+    CHECK(fmp::test::SpecBox::contains(y, xd, r.alpha[n], r.dL[n]));
     const sim::StepResult s = sim::step({}, y, xd, r.alpha[n], r.dL[n]);
     REQUIRE(s.status == sim::StepStatus::valid);
     y = s.y1;
     xd = s.xd1;
-    if (n + 1 < r.alpha.size()) CHECK(sim::Box::contains_state(y, xd));
+    if (n + 1 < r.alpha.size()) CHECK(fmp::test::SpecBox::contains_state(y, xd));
   }
   CHECK(std::abs(y - yg) <= 0.01);
   CHECK(std::abs(xd - xdg) <= 0.02);
@@ -42,8 +43,8 @@ struct Actions {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
   }
-  double alpha() { return sim::Box::alpha_min + (sim::Box::alpha_max - sim::Box::alpha_min) * unit(); }
-  double dL() { return sim::Box::dL_min + (sim::Box::dL_max - sim::Box::dL_min) * unit(); }
+  double alpha() { return fmp::test::SpecBox::alpha_min + (fmp::test::SpecBox::alpha_max - fmp::test::SpecBox::alpha_min) * unit(); }
+  double dL() { return fmp::test::SpecBox::dL_min + (fmp::test::SpecBox::dL_max - fmp::test::SpecBox::dL_min) * unit(); }
 };
 
 }  // namespace
@@ -83,7 +84,7 @@ TEST_CASE("feasibility: no valid first action, as random actions confirm", "[fea
   int valid_in_box = 0;
   for (int i = 0; i < 2000; ++i) {
     const sim::StepResult s = sim::step({}, y0, xd0, a.alpha(), a.dL());
-    valid_in_box += s.status == sim::StepStatus::valid && sim::Box::contains_state(s.y1, s.xd1);
+    valid_in_box += s.status == sim::StepStatus::valid && fmp::test::SpecBox::contains_state(s.y1, s.xd1);
   }
   CHECK(valid_in_box == 0);
 }
@@ -118,7 +119,7 @@ TEST_CASE("feasibility: invalid settings and horizons are refused", "[feasibilit
   CHECK(feasibility::validate(s).find("lm_iterations") != std::string::npos);
   CHECK_THROWS_AS(feasibility::decide(1.05, 0.3, 1.08, 0.6, 3, s), std::invalid_argument);
   s = {};
-  s.tolerance_y = 0;
+  s.robot.goal_tolerance_y = 0;
   CHECK(feasibility::validate(s).find("tolerance") != std::string::npos);
   s = {};
   s.first_step_grid_dl = 1;

@@ -125,8 +125,8 @@ bool trace_enabled() {
 bool action_in_box(const PlannedAction& a) {
   // One quantisation step of slack (the bus rounds to it).
   const double da = layout::planned_action::alpha.factor, dl = layout::planned_action::delta_l.factor;
-  return a.alpha >= double(Box::alpha_min) - da && a.alpha <= double(Box::alpha_max) + da &&
-         a.delta_l >= double(Box::dL_min) - dl && a.delta_l <= double(Box::dL_max) + dl;
+  return a.alpha >= double(Box::alpha_min()) - da && a.alpha <= double(Box::alpha_max()) + da &&
+         a.delta_l >= double(Box::dL_min()) - dl && a.delta_l <= double(Box::dL_max()) + dl;
 }
 
 Answers drain_and_check(Node& node, World& w, const CallContext& call) {

@@ -55,8 +55,8 @@ TEST_CASE("aggregation plans with run-time weights exactly as the firmware plann
   const train::Model P = from_header<models::ReturnMapModel>(), M = from_header<models::FailureMarginModel>();
   constexpr std::size_t kTasks = 96;
   constexpr std::uint64_t kSeed = 77;
-  const models::PlannedTasks a = models::plan_tasks(P, M, kTasks, 0.01, kSeed, 2);
-  const models::PlannedTasks b = models::plan_tasks(P, M, kTasks, 0.01, kSeed, 1);
+  const models::PlannedTasks a = models::plan_tasks(robot::paper(), P, M, kTasks, 0.01, kSeed, 2);
+  const models::PlannedTasks b = models::plan_tasks(robot::paper(), P, M, kTasks, 0.01, kSeed, 1);
   REQUIRE(a.tasks == kTasks);
   CHECK(a.solved == b.solved);
   CHECK(a.pairs == b.pairs);  // thread count does not matter
@@ -68,15 +68,15 @@ TEST_CASE("aggregation plans with run-time weights exactly as the firmware plann
   using Box = HopperBox<double>;
   std::vector<data::Pair> pairs;
   std::size_t solved = 0, invalid = 0;
-  const sim::Params sp;
+  const sim::Params sp;  // the spec's parameters: the paper robot's
   for (std::size_t i = 0; i < kTasks; ++i) {
     PlannerSettings<double> s;
     s.epsilon = 0.01;
     s.objective = i % 2 == 0 ? PlannerObjective::none : PlannerObjective::state;
     REQUIRE(planner->setup(s) == Status::solved);
     auto u = [&](unsigned c) { return data::uniform01(kSeed, i, c); };
-    const Planner::Vec2 s0{Box::y_min + (Box::y_max - Box::y_min) * u(0), Box::xd_min + (Box::xd_max - Box::xd_min) * u(1)};
-    const Planner::Vec2 g{Box::y_min + (Box::y_max - Box::y_min) * u(2), Box::xd_min + (Box::xd_max - Box::xd_min) * u(3)};
+    const Planner::Vec2 s0{Box::y_min() + (Box::y_max() - Box::y_min()) * u(0), Box::xd_min() + (Box::xd_max() - Box::xd_min()) * u(1)};
+    const Planner::Vec2 g{Box::y_min() + (Box::y_max() - Box::y_min()) * u(2), Box::xd_min() + (Box::xd_max() - Box::xd_min()) * u(3)};
     Plan<double, models::kAggregationHorizon> plan;
     if (planner->plan(s0, g, plan) != Status::solved) continue;
     ++solved;
@@ -95,8 +95,8 @@ TEST_CASE("aggregation plans with run-time weights exactly as the firmware plann
 
   train::Model narrow = M;
   narrow.width = 32;
-  CHECK_THROWS_AS(models::plan_tasks(P, narrow, 4, 0.01, kSeed, 1), std::invalid_argument);
-  CHECK_THROWS_AS(models::plan_tasks(P, M, 4, 5.0, kSeed, 1), std::invalid_argument);
+  CHECK_THROWS_AS(models::plan_tasks(robot::paper(), P, narrow, 4, 0.01, kSeed, 1), std::invalid_argument);
+  CHECK_THROWS_AS(models::plan_tasks(robot::paper(), P, M, 4, 5.0, kSeed, 1), std::invalid_argument);
 }
 
 namespace {
@@ -116,10 +116,10 @@ TEST_CASE("the planner's default margin threshold is the margin header's calibra
 }
 
 TEST_CASE("anchored samples bisect from each anchor towards the other class", "[models][data]") {
-  const sim::Params p;
+  const robot::Model p = robot::nondimensional(robot::paper());
   data::Dataset a = data::sample_uniform(3000, 9, p, 1), b = data::sample_uniform(3000, 9, p, 2);
   std::vector<data::Pair> anchors;
-  for (std::uint64_t i = 0; i < 200; ++i) anchors.push_back(data::uniform_pair(1234, i));
+  for (std::uint64_t i = 0; i < 200; ++i) anchors.push_back(data::uniform_pair(p, 1234, i));
   const std::size_t failed_a = data::add_anchored_samples(a, anchors, 5, p, 1);
   const std::size_t failed_b = data::add_anchored_samples(b, anchors, 5, p, 2);
   REQUIRE(a.size() == 3000 + 200 * 6);
@@ -135,7 +135,7 @@ TEST_CASE("anchored samples bisect from each anchor towards the other class", "[
   CHECK(failed == failed_a);
   CHECK(failed > 0);
   CHECK(failed < anchors.size());
-  data::label_margins(a, 2);
+  data::label_margins(a, p.margin_weights, 2);
   double uniform_abs = 0, bisected_abs = 0;
   for (std::size_t i = 0; i < 3000; ++i) uniform_abs += std::fabs(a.margin[i]);
   for (std::size_t k = 0; k < anchors.size(); ++k) bisected_abs += std::fabs(a.margin[3000 + 6 * k + 5]);

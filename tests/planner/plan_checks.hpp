@@ -40,14 +40,14 @@ void check_plan(const Plan<Scalar, N>& p, const PlannerSettings<Scalar>& s, cons
     CHECK(p.apex_x(n + 1) - p.apex_x(n) == Approx(y(0)).margin(tol));
     if (s.margin_constraints) CHECK(m(0) >= s.epsilon - tol);
     CHECK(p.margins(n) == Approx(m(0)).margin(tol));
-    CHECK(p.actions(0, n) >= Box::alpha_min - tol);
-    CHECK(p.actions(0, n) <= Box::alpha_max + tol);
-    CHECK(p.actions(1, n) >= Box::dL_min - tol);
-    CHECK(p.actions(1, n) <= Box::dL_max + tol);
-    CHECK(p.states(0, n + 1) >= Box::y_min - tol);
-    CHECK(p.states(0, n + 1) <= Box::y_max + tol);
-    CHECK(p.states(1, n + 1) >= Box::xd_min - tol);
-    CHECK(p.states(1, n + 1) <= Box::xd_max + tol);
+    CHECK(p.actions(0, n) >= Box::alpha_min() - tol);
+    CHECK(p.actions(0, n) <= Box::alpha_max() + tol);
+    CHECK(p.actions(1, n) >= Box::dL_min() - tol);
+    CHECK(p.actions(1, n) <= Box::dL_max() + tol);
+    CHECK(p.states(0, n + 1) >= Box::y_min() - tol);
+    CHECK(p.states(0, n + 1) <= Box::y_max() + tol);
+    CHECK(p.states(1, n + 1) >= Box::xd_min() - tol);
+    CHECK(p.states(1, n + 1) <= Box::xd_max() + tol);
   }
   CHECK(p.min_margin == Approx(p.margins.minCoeff()).margin(tol));
 }

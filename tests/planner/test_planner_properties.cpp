@@ -49,10 +49,10 @@ using V2 = Eigen::Matrix<S, 2, 1>;
 template <typename S>
 V2<S> draw_state(Draws& r, bool& valid) {
   using Box = HopperBox<S>;
-  V2<S> v(S(r.uniform(Box::y_min, Box::y_max)), S(r.uniform(Box::xd_min, Box::xd_max)));
+  V2<S> v(S(r.uniform(Box::y_min(), Box::y_max())), S(r.uniform(Box::xd_min(), Box::xd_max())));
   const int kind = r.below(12);
   const int c = r.below(2);
-  const S lo = c == 0 ? Box::y_min : Box::xd_min, hi = c == 0 ? Box::y_max : Box::xd_max;
+  const S lo = c == 0 ? Box::y_min() : Box::xd_min(), hi = c == 0 ? Box::y_max() : Box::xd_max();
   valid = true;
   if (kind == 0) {
     v(c) = std::numeric_limits<S>::quiet_NaN();
@@ -66,7 +66,7 @@ V2<S> draw_state(Draws& r, bool& valid) {
     valid = false;
   } else if (kind == 3) {  // on an edge or a corner
     v(c) = r.below(2) ? hi : lo;
-    if (r.below(2)) v(1 - c) = r.below(2) ? (c == 0 ? Box::xd_max : Box::y_max) : (c == 0 ? Box::xd_min : Box::y_min);
+    if (r.below(2)) v(1 - c) = r.below(2) ? (c == 0 ? Box::xd_max() : Box::y_max()) : (c == 0 ? Box::xd_min() : Box::y_min());
   }
   return v;
 }
@@ -163,10 +163,10 @@ void check_properties(int trials, std::uint64_t seed) {
     CHECK((st == Status::bad_input) == !(s0_ok && goal_ok));
     CHECK(st != Status::bad_settings);
     for (int n = 0; n < N; ++n) {
-      CHECK(p.actions(0, n) >= Box::alpha_min);
-      CHECK(p.actions(0, n) <= Box::alpha_max);
-      CHECK(p.actions(1, n) >= Box::dL_min);
-      CHECK(p.actions(1, n) <= Box::dL_max);
+      CHECK(p.actions(0, n) >= Box::alpha_min());
+      CHECK(p.actions(0, n) <= Box::alpha_max());
+      CHECK(p.actions(1, n) >= Box::dL_min());
+      CHECK(p.actions(1, n) <= Box::dL_max());
     }
     CHECK(p.actions.allFinite());
     if (st != Status::bad_input) CHECK(p.states.allFinite());
@@ -216,8 +216,8 @@ TEST_CASE("float and double agree on the verdict wherever the task is not near-d
   Draws r{2024};
   int compared = 0, agreed = 0, degenerate = 0;
   for (int t = 0; t < 400; ++t) {
-    const V2<double> s0(r.uniform(Box::y_min, Box::y_max), r.uniform(Box::xd_min, Box::xd_max));
-    const V2<double> goal(r.uniform(Box::y_min, Box::y_max), r.uniform(Box::xd_min, Box::xd_max));
+    const V2<double> s0(r.uniform(Box::y_min(), Box::y_max()), r.uniform(Box::xd_min(), Box::xd_max()));
+    const V2<double> goal(r.uniform(Box::y_min(), Box::y_max()), r.uniform(Box::xd_min(), Box::xd_max()));
     Plan<double, 3> a;
     Plan<float, 3> b;
     const Status st_d = pd->plan(s0, goal, a);

@@ -9,7 +9,8 @@
 //              (PlannerSettings::goal_tolerance), intersected with the state box
 //   margin     M(s_n, a_n) - eps >= 0,             n = 0..N-1     (learned failure margin; off-able)
 //   boxes      s_1..s_N in the state box, a_n in the action box
-//   objective  none, or sum_n (s_n - s_{n+1})' H (s_n - s_{n+1}),  H = diag(6.25, 0.25)
+//   objective  none, or sum_n (s_n - s_{n+1})' H (s_n - s_{n+1}),  H = diag of the robot's
+//              objective weights (the paper's: diag(6.25, 0.25))
 //
 // Usage (no heap; the planner object holds all state, sizeof is a compile-time constant):
 //   fmp::FootstepPlanner<double, 4> planner;             // committed models by default
@@ -33,23 +34,29 @@
 #include "fmp/mlp.hpp"
 #include "fmp/models/failure_margin.hpp"
 #include "fmp/models/return_map.hpp"
+#include "fmp/robot.hpp"
 #include "fmp/sqp.hpp"
 #include "fmp/status.hpp"
 
 namespace fmp {
 
-// The state-action box of spec §2.
-template <typename Scalar>
+// The robot's state-action box, from the robot data of the margin model's header
+// (fmp/robot.hpp): the planner keeps to the box its models were trained in.
+template <typename Scalar, class MModel = models::FailureMarginModel>
 struct HopperBox {
-  static constexpr Scalar y_min = Scalar(0.8), y_max = Scalar(1.2);
-  static constexpr Scalar xd_min = Scalar(-1), xd_max = Scalar(1);
-  static constexpr Scalar alpha_min = Scalar(-0.6), alpha_max = Scalar(0.6);
-  static constexpr Scalar dL_min = Scalar(-0.05), dL_max = Scalar(0.15);
+  static constexpr Scalar y_min() noexcept { return Scalar(MModel::robot.y.lo); }
+  static constexpr Scalar y_max() noexcept { return Scalar(MModel::robot.y.hi); }
+  static constexpr Scalar xd_min() noexcept { return Scalar(MModel::robot.xd.lo); }
+  static constexpr Scalar xd_max() noexcept { return Scalar(MModel::robot.xd.hi); }
+  static constexpr Scalar alpha_min() noexcept { return Scalar(MModel::robot.alpha.lo); }
+  static constexpr Scalar alpha_max() noexcept { return Scalar(MModel::robot.alpha.hi); }
+  static constexpr Scalar dL_min() noexcept { return Scalar(MModel::robot.dL.lo); }
+  static constexpr Scalar dL_max() noexcept { return Scalar(MModel::robot.dL.hi); }
   static bool contains_state(Scalar y, Scalar xd) noexcept {
-    return y >= y_min && y <= y_max && xd >= xd_min && xd <= xd_max;
+    return y >= y_min() && y <= y_max() && xd >= xd_min() && xd <= xd_max();
   }
   static bool contains_action(Scalar alpha, Scalar dL) noexcept {
-    return alpha >= alpha_min && alpha <= alpha_max && dL >= dL_min && dL <= dL_max;
+    return alpha >= alpha_min() && alpha <= alpha_max() && dL >= dL_min() && dL <= dL_max();
   }
 };
 
@@ -60,6 +67,21 @@ enum class PlannerObjective : std::uint8_t { none = 0, state = 1 };
 enum class GoalMode : std::uint8_t { exact = 0, box = 1 };
 
 namespace planner_detail {
+// Whether a model's robot data is a compile-time constant (a generated header's), so that a
+// mismatch between P's and M's robots can be refused by the compiler rather than at setup.
+template <class Model, class = void>
+struct ConstantRobot : std::false_type {};
+template <class Model>
+struct ConstantRobot<Model, std::void_t<std::integral_constant<std::uint64_t, Model::robot.hash>>>
+    : std::true_type {};
+template <class PModel, class MModel>
+constexpr bool robots_may_match() noexcept {
+  if constexpr (ConstantRobot<PModel>::value && ConstantRobot<MModel>::value)
+    return same_robot(PModel::robot, MModel::robot);
+  else
+    return true;
+}
+
 // A margin model's calibrated threshold (its header's planner_epsilon), or 0.01 for a model
 // exported without one.
 template <class MModel, class = void>
@@ -167,7 +189,7 @@ struct FootstepNlp {
   static constexpr int NX = 4 * N - 2 + (goal_box ? 2 : 0), NE = 2 * N, NI = N;
   using Vec = Eigen::Matrix<S, NX, 1>;
   using Vec2 = Eigen::Matrix<S, 2, 1>;
-  using Box = HopperBox<S>;
+  using Box = HopperBox<S, MModel>;
 
   Mlp<S, PModel> P;
   Mlp<S, MModel> M;
@@ -190,22 +212,22 @@ struct FootstepNlp {
   static Vec center() {
     Vec c;
     for (int n = 0; n < N; ++n) {
-      c.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_min + Box::alpha_max),
-          S(0.5) * (Box::dL_min + Box::dL_max);
+      c.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_min() + Box::alpha_max()),
+          S(0.5) * (Box::dL_min() + Box::dL_max());
       if (state_is_variable(n + 1))
-        c.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_min + Box::y_max),
-            S(0.5) * (Box::xd_min + Box::xd_max);
+        c.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_min() + Box::y_max()),
+            S(0.5) * (Box::xd_min() + Box::xd_max());
     }
     return c;
   }
   static Vec radius() {
     Vec r;
     for (int n = 0; n < N; ++n) {
-      r.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_max - Box::alpha_min),
-          S(0.5) * (Box::dL_max - Box::dL_min);
+      r.template segment<2>(action_index(n)) << S(0.5) * (Box::alpha_max() - Box::alpha_min()),
+          S(0.5) * (Box::dL_max() - Box::dL_min());
       if (state_is_variable(n + 1))
-        r.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_max - Box::y_min),
-            S(0.5) * (Box::xd_max - Box::xd_min);
+        r.template segment<2>(state_index(n + 1)) << S(0.5) * (Box::y_max() - Box::y_min()),
+            S(0.5) * (Box::xd_max() - Box::xd_min());
     }
     return r;
   }
@@ -217,8 +239,8 @@ struct FootstepNlp {
     uu.setConstant(S(1));
     if constexpr (goal_box) {
       // s_N keeps the state box's scaling; its bounds are the goal box within the state box.
-      const Vec2 lo = (goal - goal_tolerance).cwiseMax(Vec2(Box::y_min, Box::xd_min));
-      const Vec2 hi = (goal + goal_tolerance).cwiseMin(Vec2(Box::y_max, Box::xd_max));
+      const Vec2 lo = (goal - goal_tolerance).cwiseMax(Vec2(Box::y_min(), Box::xd_min()));
+      const Vec2 hi = (goal + goal_tolerance).cwiseMin(Vec2(Box::y_max(), Box::xd_max()));
       const int k = state_index(N);
       const Vec c = center(), r = radius();
       for (int i = 0; i < 2; ++i) {
@@ -394,7 +416,7 @@ struct FootstepNlp {
       }
       if (objective == PlannerObjective::state) {
         const Vec2 d = sn - next;
-        const Vec2 Hd(S(6.25) * d(0), S(0.25) * d(1));
+        const Vec2 Hd(S(MModel::robot.objective_y) * d(0), S(MModel::robot.objective_xd) * d(1));
         e.f += d.dot(Hd);
         if (derivatives) {
           if (n > 0) e.grad.template segment<2>(state_index(n)) += S(2) * Hd;
@@ -436,7 +458,7 @@ struct FootstepNlp {
     return true;
   }
 
-  // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = diag(6.25, 0.25); s_0 is data, and so
+  // f = sum_n (s_n - s_{n+1})' Q (s_n - s_{n+1}), Q = the robot's objective weights; s_0 is data, and so
   // is s_N with GoalMode::exact. With GoalMode::box, s_N enters no net: its curvature is the
   // objective's plus the floor, which keeps H positive definite without an objective.
   void add_objective_curvature(const Vec& r, Hess& H) const {
@@ -445,7 +467,7 @@ struct FootstepNlp {
       H(state_index(N) + 1, state_index(N) + 1) += hessian_floor;
     }
     if (objective != PlannerObjective::state) return;
-    const S q[2] = {S(6.25), S(0.25)};
+    const S q[2] = {S(MModel::robot.objective_y), S(MModel::robot.objective_xd)};
     for (int n = 0; n < N; ++n) {
       for (int c = 0; c < 2; ++c) {
         const int i = state_index(n) + c, j = state_index(n + 1) + c;
@@ -469,13 +491,17 @@ class FootstepPlanner {
   using Solver = SqpSolver<Nlp>;
   using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
   using PlanType = Plan<Scalar, N>;
-  using Box = HopperBox<Scalar>;
+  using Box = HopperBox<Scalar, MModel>;
   static constexpr int horizon = N;
   static constexpr GoalMode goal_mode = Goal;
+  static_assert(planner_detail::robots_may_match<PModel, MModel>(),
+                "P and M were trained for different robots (their headers' robot.hash differ)");
 
   Status setup(const PlannerSettings<Scalar>& settings) {
     const Status s = validate(settings);
     if (s != Status::solved) return s;
+    // Models whose robot data is filled at run time are matched here instead.
+    if (!same_robot(PModel::robot, MModel::robot)) return Status::bad_settings;
     // A tolerance means a goal box: an exact planner given one (or a box planner none) would
     // silently plan something other than what was asked.
     const bool has_tolerance = settings.goal_tolerance_y > Scalar(0) || settings.goal_tolerance_xd > Scalar(0);
@@ -514,8 +540,8 @@ class FootstepPlanner {
     for (int n = 0; n < N; ++n) {
       const Scalar t = Scalar(n + 1) / Scalar(N);
       const Vec2 next = s0 + t * (goal - s0);
-      const Scalar alpha = clamp(Scalar(0.38) * Scalar(0.5) * (prev(1) + next(1)), Box::alpha_min, Box::alpha_max);
-      const Scalar dL = clamp(Scalar(0.034) + Scalar(0.5) * (next(0) - prev(0)), Box::dL_min, Box::dL_max);
+      const Scalar alpha = clamp(Scalar(0.38) * Scalar(0.5) * (prev(1) + next(1)), Box::alpha_min(), Box::alpha_max());
+      const Scalar dL = clamp(Scalar(0.034) + Scalar(0.5) * (next(0) - prev(0)), Box::dL_min(), Box::dL_max());
       x.template segment<2>(Nlp::action_index(n)) << alpha, dL;
       if (Nlp::state_is_variable(n + 1)) x.template segment<2>(Nlp::state_index(n + 1)) = next;  // s_N: the goal
       prev = next;
@@ -534,7 +560,7 @@ class FootstepPlanner {
       in << s0(0), s0(1), a0(0), a0(1);
       Vec2 s1 = x.template segment<2>(Nlp::state_index(1));
       if (nlp_.P.evaluate(in, p) == Status::solved)
-        s1 << clamp(p(1), Box::y_min, Box::y_max), clamp(p(2), Box::xd_min, Box::xd_max);
+        s1 << clamp(p(1), Box::y_min(), Box::y_max()), clamp(p(2), Box::xd_min(), Box::xd_max());
       for (int n = 1; n < N; ++n) {
         const Scalar t = Scalar(n - 1) / Scalar(N - 1);
         x.template segment<2>(Nlp::state_index(n)) = s1 + t * (goal - s1);
@@ -642,8 +668,8 @@ class FootstepPlanner {
       const Vec2 sn = nlp_.state(r.x, n);
       // The SQP keeps its scaled variables within [-1, 1]; mapped back, a bound can land an ulp
       // outside the box: the plan's actions are inside it exactly.
-      const Scalar alpha = clamp(r.x(Nlp::action_index(n)), Box::alpha_min, Box::alpha_max);
-      const Scalar dL = clamp(r.x(Nlp::action_index(n) + 1), Box::dL_min, Box::dL_max);
+      const Scalar alpha = clamp(r.x(Nlp::action_index(n)), Box::alpha_min(), Box::alpha_max());
+      const Scalar dL = clamp(r.x(Nlp::action_index(n) + 1), Box::dL_min(), Box::dL_max());
       out.states.col(n) = sn;
       out.actions.col(n) << alpha, dL;
       in << sn(0), sn(1), alpha, dL;
@@ -725,7 +751,7 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
   // (s0 nearer the previous s_0 than the previous s_1) keeps it unshifted.
   bool shift = true;
   if (warm) {
-    const Vec2 r = Vec2(Box::y_max - Box::y_min, Box::xd_max - Box::xd_min);
+    const Vec2 r = Vec2(Box::y_max() - Box::y_min(), Box::xd_max() - Box::xd_min());
     const Vec2 prev_s1 = nlp_.state(Nlp::from_scaled(result_.x), 1);  // nlp_ still holds the previous task
     shift = (s0 - prev_s1).cwiseQuotient(r).squaredNorm() < (s0 - nlp_.s0).cwiseQuotient(r).squaredNorm();
   }

@@ -22,8 +22,8 @@ Eigen::Matrix<Scalar, 2, 1> max_margin_action_grid(const MarginFn& margin, const
   static_assert(GA >= 2 && GD >= 2 && R >= 1, "grid sizes");
   using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
   auto clamp = [](Scalar v, Scalar lo, Scalar hi) { return v < lo ? lo : (v > hi ? hi : v); };
-  const Scalar da = (Box::alpha_max - Box::alpha_min) / Scalar(GA - 1);
-  const Scalar dd = (Box::dL_max - Box::dL_min) / Scalar(GD - 1);
+  const Scalar da = (Box::alpha_max() - Box::alpha_min()) / Scalar(GA - 1);
+  const Scalar dd = (Box::dL_max() - Box::dL_min()) / Scalar(GD - 1);
   const Scalar ninf = -std::numeric_limits<Scalar>::infinity();
   Vec2 best(Scalar(0), Scalar(0.034)), best_any = best;
   Scalar bm = ninf, bm_any = ninf;
@@ -42,8 +42,8 @@ Eigen::Matrix<Scalar, 2, 1> max_margin_action_grid(const MarginFn& margin, const
   for (int i = 0; i < GA; ++i)
     for (int j = 0; j < GD; ++j)
       // Clamped: the last grid point must not round past the box edge.
-      consider(Vec2(clamp(Box::alpha_min + Scalar(i) * da, Box::alpha_min, Box::alpha_max),
-                    clamp(Box::dL_min + Scalar(j) * dd, Box::dL_min, Box::dL_max)));
+      consider(Vec2(clamp(Box::alpha_min() + Scalar(i) * da, Box::alpha_min(), Box::alpha_max()),
+                    clamp(Box::dL_min() + Scalar(j) * dd, Box::dL_min(), Box::dL_max())));
   const bool any = bm > ninf;
   if (!any) {
     best = best_any;
@@ -57,8 +57,8 @@ Eigen::Matrix<Scalar, 2, 1> max_margin_action_grid(const MarginFn& margin, const
       for (int j = -h; j <= h; ++j) {
         if (i == 0 && j == 0) continue;
         Vec2 a(centre(0) + Scalar(i) * da * scale, centre(1) + Scalar(j) * dd * scale);
-        a(0) = clamp(a(0), Box::alpha_min, Box::alpha_max);
-        a(1) = clamp(a(1), Box::dL_min, Box::dL_max);
+        a(0) = clamp(a(0), Box::alpha_min(), Box::alpha_max());
+        a(1) = clamp(a(1), Box::dL_min(), Box::dL_max());
         if (any) {
           consider(a);
         } else {

@@ -209,6 +209,23 @@ struct FixedClock {
   std::uint64_t t;
   std::uint64_t now_us() const noexcept { return t; }
 };
+
+constexpr bool fits(const Range& r, const can::SignalSpec& s) noexcept { return r.lo >= s.min && r.hi <= s.max; }
+// The bus carries states, goals and actions in model units within the DBC's declared ranges:
+// a robot whose box leaves them could not be told its state or its action.
+constexpr bool robot_fits_protocol(const RobotData& r) noexcept {
+  namespace L = can::layout;
+  return fits(r.y, L::apex_state::y) && fits(r.xd, L::apex_state::xd) && fits(r.y, L::goal_command::y_goal) &&
+         fits(r.xd, L::goal_command::xd_goal) && fits(r.alpha, L::planned_action::alpha) &&
+         fits(r.dL, L::planned_action::delta_l);
+}
+template <class MModel>
+constexpr bool robot_may_fit_protocol() noexcept {
+  if constexpr (planner_detail::ConstantRobot<MModel>::value)
+    return robot_fits_protocol(MModel::robot);
+  else
+    return true;
+}
 }  // namespace node_detail
 
 // Goal = GoalMode::box: the planner plans to the goal box of NodeConfig::planner's
@@ -217,12 +234,14 @@ template <typename Scalar, int N, class PModel = models::ReturnMapModel,
           class MModel = models::FailureMarginModel, GoalMode Goal = GoalMode::exact>
 class PlannerNode {
   static_assert(N >= 1 && N <= 15, "GoalCommand.Horizon (4 bits, 0 = the node's) must be able to name N");
+  static_assert(node_detail::robot_may_fit_protocol<MModel>(),
+                "the models' robot box does not fit the CAN signals' ranges (firmware/can/fmp_hopper.dbc)");
 
  public:
   using Planner = FootstepPlanner<Scalar, N, PModel, MModel, Goal>;
   using PlanType = Plan<Scalar, N>;
   using Vec2 = Eigen::Matrix<Scalar, 2, 1>;
-  using Box = HopperBox<Scalar>;
+  using Box = HopperBox<Scalar, MModel>;
   using Outbox = FrameOutbox<8>;
   static constexpr int horizon = N;
   // The bounded max-margin search (see the header comment).
@@ -243,6 +262,7 @@ class PlannerNode {
   Status setup(const NodeConfig<Scalar>& cfg) {
     const Status s = validate(cfg);
     if (s != Status::solved) return s;
+    if (!node_detail::robot_fits_protocol(MModel::robot)) return Status::bad_settings;  // run-time robot data
     cfg_ = cfg;
     PlannerSettings<Scalar> ps = cfg.planner;
     ps.sqp.time_budget_us = cfg.solve_budget_us;
@@ -558,7 +578,7 @@ class PlannerNode {
       }
       // 2. The action of greatest learned margin at the (box-clamped) state.
       if (!chosen) {
-        const Vec2 sc(clamp(s(0), Box::y_min, Box::y_max), clamp(s(1), Box::xd_min, Box::xd_max));
+        const Vec2 sc(clamp(s(0), Box::y_min(), Box::y_max()), clamp(s(1), Box::xd_min(), Box::xd_max()));
         Scalar mg = Scalar(0);
         d.action = max_margin_action(sc, &mg);
         d.margin = margin(s, d.action);

@@ -6,6 +6,7 @@
 // Provenance:
 //   generator = fmp codegen/export 1
 //   pipeline = host_tools/models (issue 3), configuration 'full'
+//   robot = aslip-paper (fnv1a64:a81d36914df78491)
 //   seed = 1
 //   samples = 999996 (550000 uniform + 300000 boundary + 149996 planner-driven)
 //   aggregation = 3 rounds at eps 0 (horizon 4)
@@ -23,6 +24,7 @@
 //   fmp::Mlp<double, fmp::models::FailureMarginModel> net;
 #pragma once
 #include "fmp/mlp.hpp"
+#include "fmp/robot.hpp"
 
 namespace fmp::models {
 
@@ -1259,12 +1261,22 @@ struct FailureMarginModel {
       {1.5502343286072486, -0.33428346454518942, -0.16378186391134966, 0.3371549690081751},
   };
 
+  // The robot these weights were trained for (description 'aslip-paper' version 1), in model units:
+  // name, description hash, state box (y, xd), action box (alpha, dL), goal tolerance,
+  // objective weights, margin weights.
+  static constexpr fmp::RobotData robot = {
+      "aslip-paper", 0xa81d36914df78491ull,
+      {0.80000000000000004, 1.2}, {-1.0, 1.0}, {-0.59999999999999998, 0.59999999999999998}, {-0.050000000000000003, 0.14999999999999999},
+      0.01, 0.02, 6.25, 0.25,
+      {6.25, 0.25, 0.309, 2.5}};
+
   static constexpr double planner_epsilon = 0.01;
 
-  static constexpr int provenance_count = 14;
+  static constexpr int provenance_count = 15;
   static constexpr const char* provenance[provenance_count][2] = {
       {"generator", "fmp codegen/export 1"},
       {"pipeline", "host_tools/models (issue 3), configuration 'full'"},
+      {"robot", "aslip-paper (fnv1a64:a81d36914df78491)"},
       {"seed", "1"},
       {"samples", "999996 (550000 uniform + 300000 boundary + 149996 planner-driven)"},
       {"aggregation", "3 rounds at eps 0 (horizon 4)"},

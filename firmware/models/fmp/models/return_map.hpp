@@ -6,6 +6,7 @@
 // Provenance:
 //   generator = fmp codegen/export 1
 //   pipeline = host_tools/models (issue 3), configuration 'full'
+//   robot = aslip-paper (fnv1a64:a81d36914df78491)
 //   seed = 1
 //   samples = 850000 (550000 uniform + 300000 boundary; not the 149996 planner-driven that follow them)
 //   aggregation = 3 rounds at eps 0 (horizon 4)
@@ -19,6 +20,7 @@
 //   fmp::Mlp<double, fmp::models::ReturnMapModel> net;
 #pragma once
 #include "fmp/mlp.hpp"
+#include "fmp/robot.hpp"
 
 namespace fmp::models {
 
@@ -1287,10 +1289,20 @@ struct ReturnMapModel {
       {1.8475769675898841, 0.86840891244729657, -1.0316827813563649, 2.0972837024223092, -0.34766858086569002, -0.64464236385998153, 0.95998014773571705, 1.1504506461225728, 1.4535348484163666, 1.5378186452473801, -1.8425601676569701, 1.1170275710926025},
   };
 
-  static constexpr int provenance_count = 10;
+  // The robot these weights were trained for (description 'aslip-paper' version 1), in model units:
+  // name, description hash, state box (y, xd), action box (alpha, dL), goal tolerance,
+  // objective weights, margin weights.
+  static constexpr fmp::RobotData robot = {
+      "aslip-paper", 0xa81d36914df78491ull,
+      {0.80000000000000004, 1.2}, {-1.0, 1.0}, {-0.59999999999999998, 0.59999999999999998}, {-0.050000000000000003, 0.14999999999999999},
+      0.01, 0.02, 6.25, 0.25,
+      {6.25, 0.25, 0.309, 2.5}};
+
+  static constexpr int provenance_count = 11;
   static constexpr const char* provenance[provenance_count][2] = {
       {"generator", "fmp codegen/export 1"},
       {"pipeline", "host_tools/models (issue 3), configuration 'full'"},
+      {"robot", "aslip-paper (fnv1a64:a81d36914df78491)"},
       {"seed", "1"},
       {"samples", "850000 (550000 uniform + 300000 boundary; not the 149996 planner-driven that follow them)"},
       {"aggregation", "3 rounds at eps 0 (horizon 4)"},

@@ -149,10 +149,10 @@ void draw_random_task(std::uint64_t& rng, Vec2& s0, Vec2& goal) {
   using T = typename Vec2::Scalar;
   double v[4];
   for (double& x : v) x = splitmix_uniform(rng);
-  s0 << static_cast<T>(Box::y_min + v[0] * (Box::y_max - Box::y_min)),
-      static_cast<T>(Box::xd_min + v[1] * (Box::xd_max - Box::xd_min));
-  goal << static_cast<T>(Box::y_min + v[2] * (Box::y_max - Box::y_min)),
-      static_cast<T>(Box::xd_min + v[3] * (Box::xd_max - Box::xd_min));
+  s0 << static_cast<T>(Box::y_min() + v[0] * (Box::y_max() - Box::y_min())),
+      static_cast<T>(Box::xd_min() + v[1] * (Box::xd_max() - Box::xd_min()));
+  goal << static_cast<T>(Box::y_min() + v[2] * (Box::y_max() - Box::y_min())),
+      static_cast<T>(Box::xd_min() + v[3] * (Box::xd_max() - Box::xd_min()));
 }
 
 inline void sort_counts(std::uint64_t* v, int n) {  // insertion sort: n is at most a few thousand
