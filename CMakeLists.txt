@@ -20,6 +20,11 @@ else()
   set(fmp_is_top_level OFF)
 endif()
 option(FMP_INSTALL "Generate the install rules (headers, CMake package, pkg-config file)" ${fmp_is_top_level})
+# The robot: its description (the tools' built-in default) and the directory of its generated
+# model headers (fmp/models/*.hpp). A build plans for one robot; the headers name the
+# description they were trained from, and a test checks that the two agree.
+set(FMP_ROBOT "${PROJECT_SOURCE_DIR}/robots/aslip-paper.json" CACHE FILEPATH "Robot description compiled in as the default")
+set(FMP_MODELS_DIR "${PROJECT_SOURCE_DIR}/firmware/models" CACHE PATH "Directory holding fmp/models/return_map.hpp and failure_margin.hpp")
 option(FMP_HOST_X86_64_V3 "Build host code with -march=x86-64-v3 (AVX2+FMA); the result needs such a CPU" OFF)
 
 set(CMAKE_CXX_STANDARD 17)

@@ -6,7 +6,7 @@ include(CMakePackageConfigHelpers)
 
 set(FMP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fmp CACHE STRING "Where fmpConfig.cmake goes")
 
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware/include/fmp ${PROJECT_SOURCE_DIR}/firmware/models/fmp
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware/include/fmp ${FMP_MODELS_DIR}/fmp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/firmware/generated/fmp/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fmp)
 install(FILES ${PROJECT_SOURCE_DIR}/firmware/can/fmp_hopper.dbc DESTINATION ${CMAKE_INSTALL_DATADIR}/fmp)

@@ -7,7 +7,7 @@ add_library(fmp::firmware ALIAS fmp_firmware)
 set_target_properties(fmp_firmware PROPERTIES EXPORT_NAME firmware)
 target_include_directories(fmp_firmware INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/models>
+  $<BUILD_INTERFACE:${FMP_MODELS_DIR}>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(fmp_firmware INTERFACE Eigen3::Eigen)

@@ -187,7 +187,7 @@ class Outputs {
 
 // The state-action box of the robot the module's models were trained for.
 const fmp::robot::Model& box_of_models() {
-  static const fmp::robot::Model m = fmp::robot::nondimensional(fmp::robot::paper());
+  static const fmp::robot::Model m = fmp::robot::nondimensional(fmp::robot::builtin());
   return m;
 }
 

@@ -7,9 +7,9 @@
 #                           [--build-dir DIR] [--no-build] [--jobs N] [--models-config NAME]
 #   bash scripts/measure.sh --check FILE | --check-quick FILE
 #
-# Sections: sim, models, table1, ipopt, hs, planner, qp, m7, hil (the default: all of them) and
-# suite (the whole test suite, timed; only when named in --only).
-#   --quick          small task counts and short benchmark times; skips ipopt, m7 and hil
+# Sections: sim, models, table1, ipopt, hs, planner, qp, m7, hil, robots (the default: all of
+# them) and suite (the whole test suite, timed; only when named in --only).
+#   --quick          small task counts and short benchmark times; skips ipopt, m7, hil and robots
 #   --only LIST      regenerate these sections; the others are kept from FILE as they are
 #   --out FILE       where to write (default docs/results.md)
 #   --work DIR       raw outputs of every command (default out/measure)
@@ -32,8 +32,8 @@ cd "$root"
 
 # main: everything but the formatter; called on the last line, once write_formatter is defined.
 main() {
-ALL_SECTIONS=(sim models table1 ipopt hs planner qp m7 hil suite)
-DEFAULT_SECTIONS=(sim models table1 ipopt hs planner qp m7 hil)
+ALL_SECTIONS=(sim models table1 ipopt hs planner qp m7 hil robots suite)
+DEFAULT_SECTIONS=(sim models table1 ipopt hs planner qp m7 hil robots)
 QUICK=0
 ONLY=""
 OUT=docs/results.md
@@ -311,6 +311,17 @@ measure_hil() {
   run hil "$WORK/hil/hil-bench.txt" bash scripts/hil-bench.sh "$WORK/hil/bench"
 }
 
+measure_robots() {
+  # The second robot's whole chain (scripts/robot-chain.sh) in the default model configuration.
+  [ $QUICK -eq 0 ] || { skip_quick robots; return 0; }
+  build_host build_models
+  need "$BIN/build_models"
+  local b=$BUILD
+  [[ $b == /* ]] || b=$root/$b
+  run robots "$WORK/robots/chain.txt" bash scripts/robot-chain.sh robots/small-hopper.json "$WORK/robots/small-hopper" \
+    --config default --tasks 1000 --hil-steps 3000 --host-build "$b"
+}
+
 measure_suite() {
   # The whole suite, as the README's second command runs it, with a timestamp on every line.
   echo "bash scripts/test.sh" >> "$WORK/suite/commands.txt"
@@ -371,6 +382,7 @@ TITLES = {
     "qp": "QP and SQP solve times on the host",
     "m7": "Cortex-M7",
     "hil": "Hardware in the loop",
+    "robots": "A second robot",
     "suite": "The test suite",
 }
 MARK = "<!-- measure.sh section: %s -->"
@@ -1049,6 +1061,55 @@ def sec_hil(d):
     return "\n".join(o) + "\n"
 
 
+def sec_robots(d):
+    root = os.path.join(d, "small-hopper")
+    rep = json.loads(read(os.path.join(root, "models", "report.json")))
+    summ = json.loads(read(os.path.join(root, "eval", "summary.json")))
+    hdr = header_provenance(os.path.join(root, "include", "fmp", "models", "failure_margin.hpp"))
+    rm, mm = rep["return_map"], rep["margin"]
+    o = ["`robots/small-hopper.json`: a 2 kg hopper with a 0.5 m leg, K = 1177.2 N/m (k = K L0 / (m g) = 30), "
+         "damping ratio 0.2, friction 0.7, its own box. `scripts/robot-chain.sh` trains its models (configuration "
+         "`%s`, seed %s, %s samples), exports them to a directory of their own, builds the planner tools against "
+         "them (CMake `FMP_ROBOT`, `FMP_MODELS_DIR`), runs Table I on %d tasks against its simulator and a lockstep "
+         "HIL run. The headers name %s.\n" % (rep["configuration"], rep["seed"], "{:,}".format(rep["samples"]),
+                                              summ["tasks"], hdr.get("robot", "?")),
+         "- Models: P weighted RMS %.4f on fresh valid samples; M precision %.1f %% and inclusion %.1f %% at its "
+         "chosen threshold eps = %s on fresh uniform samples; planner epsilon %s (the paper robot's: `Learned "
+         "models` above)." % (rm["fresh_test"]["weighted_rms_total"], 100 * mm["chosen"]["precision"],
+                              100 * mm["chosen"]["inclusion"], sig(mm["chosen"]["epsilon"]), sig(summ["epsilon"])),
+         "",
+         "Table I of the second robot (declared infeasible / invalid / valid %, then the closed loop's reached "
+         "share and valid / truly feasible):",
+         "",
+         "| horizon, objective | margin | no margin | margin: closed loop reached, valid / feasible |",
+         "|---|---|---|---|"]
+    cells = {c["cell"]: c for c in summ["cells"] if c["solver"] == "sqp"}
+    for h in (3, 4):
+        for obj, name in (("state", "state objective"), ("none", "no objective")):
+            m, p = cells["N%d/%s/margin" % (h, obj)], cells["N%d/%s/no-margin" % (h, obj)]
+            cl = m.get("closed_loop", {})
+            gt = m.get("ground_truth", {})
+            o.append("| %d steps, %s | %s / %s / %s | %s / %s / %s | %s %%, %s %% |" % (
+                h, name, m["infeasible_pct"], m["invalid_pct"], m["valid_pct"], p["infeasible_pct"],
+                p["invalid_pct"], p["valid_pct"], "%.1f" % cl["reached_pct"] if cl else "–",
+                "%.1f" % gt["valid_over_feasible_pct"] if gt else "–"))
+    plant = {}
+    for line in read(os.path.join(d, "chain.txt"), "").splitlines():
+        if line.startswith("plant-json: "):
+            plant = json.loads(line[len("plant-json: "):])
+    if plant:
+        fb = plant["fallbacks_by_source"]
+        o.append("\n- HIL: %s lockstep steps, margin planner N = 4 against `hil_plant --robot`: %s answered, %s "
+                 "deadline misses, %s falls; %s plans and %s fallbacks (previous plan %s, max margin %s); goal "
+                 "tracking over the last 3 steps of each goal: reached (< 0.05) %.1f %%." % (
+                     "{:,}".format(plant["steps"]), plant["answered"], plant["deadline_misses"], plant["falls"],
+                     plant["plans"], plant["fallbacks"], fb["previous_plan"], fb["max_margin"],
+                     100 * plant["goal_tracking"]["reached_share"]))
+    else:
+        o.append("\n- HIL: not run here (no CAN-capable kernel or guest).")
+    return "\n".join(o) + "\n"
+
+
 def sec_suite(d):
     log = read(os.path.join(d, "test.log"), "").splitlines()
     rc = read(os.path.join(d, "rc.txt"), "?").strip()
@@ -1149,6 +1210,7 @@ EXPECT = {
     "qp": [r"^\| QP of the N = 4 planner's size, cold, double \| [0-9.]+ (µs|ms) \|"],
     "m7": [r"^- Flash [0-9,]+ B of \d+ KiB", r"cold plans [0-9.]+ M"],
     "hil": [r"^- Margin planner, [0-9,]+ steps", r"^- Faults on the ApexState"],
+    "robots": [r"^\| 4 steps, no objective \| [0-9.]+ / [0-9.]+ / [0-9.]+ \|", r"^- HIL: [0-9,]+ lockstep steps"],
     "suite": [r"^\| .* \| [0-9.]+ min \|"],
 }
 OK_WITHOUT_FIGURES = (r"^Skipped in --quick\.$", r"^Not measured( yet)?: ", r"^\*\*Not measured: ")

@@ -43,7 +43,7 @@ struct Units {
 };
 
 robot::Description robot_of(const host::Args& args) {
-  return args.has("robot") ? host::load_robot(args.str("robot")) : robot::paper();
+  return args.has("robot") ? host::load_robot(args.str("robot")) : robot::builtin();
 }
 
 int cmd_step(int argc, char** argv) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cli/args.hpp"
+#include "cli/robot_option.hpp"
 #include "cli/tool.hpp"
 #include "hil/plant.hpp"
 
@@ -45,7 +46,7 @@ std::vector<std::pair<long, long>> parse_pairs(const fmp::host::Args& args, cons
 
 const char* kUsage =
     "usage: hil_plant [--iface vcan0] [--steps N] [--clock lockstep|realtime] [--timeout-ms T]\n"
-    "                 [--leg-length-m L] [--seed S] [--goal-every K] [--goal-box ymin,ymax,xdmin,xdmax]\n"
+    "                 [--robot FILE] [--leg-length-m L] [--seed S] [--goal-every K] [--goal-box ymin,ymax,xdmin,xdmax]\n"
     "                 [--y0 Y] [--xd0 XD] [--noise-y SD] [--noise-xd SD] [--push STEP:DXD[,STEP:DXD...]]\n"
     "                 [--drop-pct P] [--corrupt-pct P] [--duplicate-pct P] [--delay-pct P] [--delay-ms D]\n"
     "                 [--delay-frames K] [--period-ms P] [--deadline-ms D] [--junk-per-step J]\n"
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
                           "noise-y", "noise-xd", "push", "drop-pct", "corrupt-pct", "duplicate-pct", "delay-pct",
                           "delay-ms", "horizon", "csv", "json", "y0", "xd0", "track-last", "delay-frames", "period-ms",
                           "deadline-ms", "junk-per-step", "junk-protocol-pct", "silence", "node-restart",
-                          "node-pid-file", "iface-down", "clock-step"},
+                          "node-pid-file", "iface-down", "clock-step", "robot"},
                          {"no-stop", "verbose"});
     fmp::hil::PlantConfig c;
     c.iface = args.str("iface", c.iface);
@@ -72,6 +73,20 @@ int main(int argc, char** argv) {
     if (clock != "lockstep" && clock != "realtime") throw fmp::host::UsageError("--clock must be lockstep or realtime");
     c.lockstep = clock == "lockstep";
     c.lockstep_timeout_ms = args.number("timeout-ms", c.lockstep_timeout_ms);
+    if (args.has("robot")) {
+      // Another robot: its simulator, its real-time unit sqrt(L0 / g), and start and goals at the
+      // same places of its state box as the defaults are in the paper's.
+      const fmp::robot::Description d = fmp::host::load_robot(args.str("robot"));
+      c.robot = fmp::robot::nondimensional(d);
+      c.leg_length_m = d.leg_rest_length * 9.80665 / d.gravity;
+      const fmp::Range y = c.robot.y, xd = c.robot.xd;
+      c.goal_y_min = y.lo + 0.375 * (y.hi - y.lo);
+      c.goal_y_max = y.lo + 0.875 * (y.hi - y.lo);
+      c.goal_xd_min = xd.mid() - 0.4 * (xd.hi - xd.lo);
+      c.goal_xd_max = xd.mid() + 0.4 * (xd.hi - xd.lo);
+      c.y0 = y.lo + 0.625 * (y.hi - y.lo);
+      c.xd0 = xd.mid();
+    }
     c.leg_length_m = args.number("leg-length-m", c.leg_length_m);
     if (!(c.leg_length_m > 0)) throw fmp::host::UsageError("--leg-length-m must be positive");
     c.seed = static_cast<unsigned>(args.integer("seed", 1, 0, 4294967295L));
@@ -84,6 +99,10 @@ int main(int argc, char** argv) {
     }
     c.y0 = args.number("y0", c.y0);
     c.xd0 = args.number("xd0", c.xd0);
+    if (!c.robot.contains_state(c.y0, c.xd0))
+      throw fmp::host::UsageError("--y0, --xd0: the start must lie in the robot's state box");
+    if (!c.robot.contains_state(c.goal_y_min, c.goal_xd_min) || !c.robot.contains_state(c.goal_y_max, c.goal_xd_max))
+      throw fmp::host::UsageError("--goal-box must lie in the robot's state box");
     c.noise_y = args.number("noise-y", 0);
     c.noise_xd = args.number("noise-xd", 0);
     if (args.has("push")) {

@@ -28,6 +28,7 @@
 #include <memory>
 
 #include "cli/args.hpp"
+#include "cli/robot_option.hpp"
 #include "cli/tool.hpp"
 #include "fmp/node.hpp"
 #include "fmp/planner_instances.hpp"
@@ -238,9 +239,10 @@ const char* kUsage =
     "                    [--budget-us B] [--deadline-us D] [--missing-timeout-ms M]\n"
     "                    [--heartbeat-ms H] [--max-iter K] [--precision double|float]\n"
     "                    [--duration-s S] [--no-exit-on-stop] [--no-filter] [--summary FILE]\n"
-    "                    [--clock wall|plant]\n"
+    "                    [--clock wall|plant] [--robot FILE]\n"
     "The firmware planner node (fmp/node.hpp) on SocketCAN; the header of host_tools/cli/planner_node.cpp\n"
-    "describes the clocks and when it stops.\n";
+    "describes the clocks and when it stops. --robot FILE must describe the robot of this build's\n"
+    "models (default: the build's, the paper's unless CMake's FMP_ROBOT says otherwise).\n";
 
 }  // namespace
 
@@ -248,8 +250,9 @@ int main(int argc, char** argv) {
   return host::run_tool("planner_node", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"iface", "horizon", "margin", "epsilon", "budget-us", "deadline-us", "missing-timeout-ms",
-                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary", "clock"},
+                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary", "clock", "robot"},
                     {"no-exit-on-stop", "no-filter"});
+    (void)host::robot_option(args, models::FailureMarginModel::robot);  // refuses another robot's description
     Options o;
     o.iface = args.str("iface", "vcan0");
     o.duration_s = args.number("duration-s", 0);

@@ -18,9 +18,9 @@ inline robot::Description load_robot(const std::string& path) {
   }
 }
 
-// The robot of --robot FILE (default: the paper's, compiled in).
+// The robot of --robot FILE (default: the build's, compiled in: the paper's unless CMake's FMP_ROBOT says otherwise).
 inline robot::Description robot_option(const Args& args) {
-  return args.has("robot") ? load_robot(args.str("robot")) : robot::paper();
+  return args.has("robot") ? load_robot(args.str("robot")) : robot::builtin();
 }
 
 // The same, for a tool that plans with the build's compiled models (`models`, a header's

@@ -33,8 +33,8 @@ struct Task {
 
 // Task i of `seed`: its own splitmix64 stream, so the draw is reproducible and does not depend
 // on `count` or on the thread count. s_0 and the goal are uniform in the robot's state box.
-Task draw_task(std::uint64_t seed, int id, const robot::Model& robot = robot::paper_model());
-std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed, const robot::Model& robot = robot::paper_model());
+Task draw_task(std::uint64_t seed, int id, const robot::Model& robot = robot::builtin_model());
+std::vector<Task> draw_tasks(std::size_t count, std::uint64_t seed, const robot::Model& robot = robot::builtin_model());
 
 enum class SolverKind : std::uint8_t { sqp = 0, ipopt = 1 };
 const char* to_string(SolverKind s);
@@ -80,11 +80,11 @@ struct Judgement {
 };
 
 // H-norm sqrt(H_y dy^2 + H_xd dxd^2) with the robot's objective weights (the paper's: 6.25, 0.25).
-double goal_norm(double dy, double dxd, const robot::Model& robot = robot::paper_model());
+double goal_norm(double dy, double dxd, const robot::Model& robot = robot::builtin_model());
 
 // Judges a plan with the true simulator. `solved` is whether the solver reported success.
 Judgement judge(const host::PlanRecord& plan, bool solved, double yg, double xdg,
-                const robot::Model& robot = robot::paper_model());
+                const robot::Model& robot = robot::builtin_model());
 
 // Hops at horizon 1 allowed after the goal was due, when it was not reached at hop N.
 inline constexpr int kClosedLoopExtraHops = 2;
@@ -92,7 +92,7 @@ inline constexpr int kClosedLoopExtraHops = 2;
 // The closed loop's test: the apex lands within the robot's goal tolerance (the paper's:
 // |dy| <= 0.01, |dxd| <= 0.02).
 bool within_goal_tolerance(double y, double xd, double yg, double xdg,
-                           const robot::Model& robot = robot::paper_model());
+                           const robot::Model& robot = robot::builtin_model());
 
 // reached: within the goal tolerance at hop N or one of the extra hops; fell: a hop failed in
 // the simulator; gave_up: the planner declared the task infeasible before hop N; missed: the
@@ -116,7 +116,7 @@ struct ClosedLoop {
 // When a replan fails, the hop executes the next action of the last plan that solved, as the
 // planner node's previous_plan fallback does; without one left the task is given up.
 ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon,
-                           const robot::Model& robot = robot::paper_model());
+                           const robot::Model& robot = robot::builtin_model());
 
 // Why a truly feasible task has no valid plan (the ground truth's witness W tells them apart):
 //   margin      the learned margin rules W out: M(s_n, a_n) < epsilon at a true state of W
@@ -129,7 +129,7 @@ enum class LossCause : std::uint8_t { none = 0, margin, return_map, local, inval
 const char* to_string(LossCause c);
 LossCause classify_loss(const Judgement& j, const feasibility::Result& truth, const Cell& c, double epsilon,
                         double y0, double xd0, double yg, double xdg,
-                        const robot::Model& robot = robot::paper_model());
+                        const robot::Model& robot = robot::builtin_model());
 
 // One solve of one task in one cell by one solver.
 struct Result {

@@ -112,6 +112,9 @@ std::string tables_markdown(const EvalRun& run) {
   if (first.goal_tolerance_y > 0)
     os << ", goal box +-" << first.goal_tolerance_y << ", +-" << first.goal_tolerance_xd
        << " after an exact-goal infeasibility";
+  // The paper's columns are its own robot's: say so for any other.
+  if (run.config.robot.name != "aslip-paper")
+    os << ", robot " << run.config.robot.name << "; the paper's columns are the paper robot's";
   os << ")\n\n";
   os << "Tasks: s_0 and s_goal uniform in the state box (spec §7). Outcomes judged by the true simulator: "
         "declared infeasible = solver status is not success; invalid = success but a planned pair (s_n, a_n) "

@@ -25,7 +25,7 @@ struct EvalConfig {
   feasibility::Settings feasibility{};  // its robot is replaced by `robot` when the run starts
   // The robot: tasks are drawn from its state box, plans judged by its simulator and goal
   // tolerance. The planners are the build's: their models must be this robot's.
-  robot::Model robot = robot::paper_model();
+  robot::Model robot = robot::builtin_model();
   // Called (from a worker, serialised) after each finished task with the count done so far.
   std::function<void(std::size_t)> progress;
 };
@@ -33,7 +33,7 @@ struct EvalConfig {
 // Solves one task in one cell with one solver and judges the plan.
 // With `closed_loop` (SQP only) the task is also run closed loop (run_closed_loop).
 Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
-                       const robot::Model& robot = robot::paper_model(), bool closed_loop = false);
+                       const robot::Model& robot = robot::builtin_model(), bool closed_loop = false);
 
 struct EvalRun {
   EvalConfig config;

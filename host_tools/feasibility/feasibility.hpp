@@ -38,7 +38,7 @@ struct Settings {
   int first_step_grid_alpha = 49, first_step_grid_dl = 21;  // the first-step grid (then 5x finer)
   bool planner_seeds = true;  // seed with the learned planner's plans (needs models of this robot)
   // The robot: its simulator, state-action box and goal tolerance.
-  robot::Model robot = robot::paper_model();
+  robot::Model robot = robot::builtin_model();
 };
 // Empty if valid, otherwise which field is wrong and why.
 std::string validate(const Settings& s);

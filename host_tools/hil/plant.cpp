@@ -229,7 +229,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   const double time_unit_s = std::sqrt(cfg.leg_length_m / 9.80665);
-  const sim::Params params;
+  const sim::Params& params = cfg.robot.params;
 
   TxChannel<ApexState> tx_apex;
   TxChannel<GoalCommand> tx_goal;
@@ -623,7 +623,7 @@ int run_plant(const PlantConfig& cfg, PlantSummary& S) {
       const double dy = std::fabs(r.y - prev.goal_y), dx = std::fabs(r.xd - prev.goal_xd);
       sy += dy;
       sx += dx;
-      const double w = std::sqrt(6.25 * dy * dy + 0.25 * dx * dx);
+      const double w = std::sqrt(cfg.robot.objective_y * dy * dy + cfg.robot.objective_xd * dx * dx);
       sw += w;
       seg_w += w;
       ++n;

@@ -58,6 +58,8 @@
 #include <utility>
 #include <vector>
 
+#include "robot/description.hpp"
+
 namespace fmp::hil {
 
 struct FaultConfig {
@@ -101,6 +103,8 @@ struct PlantConfig {
   int horizon = 0;                    // GoalCommand.Horizon (0: node default)
   std::string csv_path, json_path;
   bool stop_node = true;              // send Mode = stopped at the end
+  // The simulated robot (its simulator parameters; its objective weights score the tracking).
+  robot::Model robot = robot::builtin_model();
   bool verbose = false;
 };
 

@@ -14,7 +14,7 @@ namespace fmp::models {
 
 struct PipelineConfig {
   std::string name = "default";
-  robot::Description robot = robot::paper();  // what is sampled, simulated and exported
+  robot::Description robot = robot::builtin();  // what is sampled, simulated and exported
   std::size_t samples = 300000;      // total simulated samples for training (uniform + boundary)
   double boundary_fraction = 0.3;    // share of `samples` placed by boundary bisection
   int bisections = 6;

@@ -157,6 +157,7 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
   // ---- JSON
   nlohmann::ordered_json j;
   j["configuration"] = c.name;
+  j["robot"] = {{"name", c.robot.name}, {"hash", "fnv1a64:" + robot::hash_hex(c.robot.hash)}};
   j["seed"] = c.seed;
   j["samples"] = r.training_data.size();
   j["uniform_samples"] = r.training_data.uniform_count;
@@ -238,6 +239,7 @@ void write_report(const PipelineConfig& c, const PipelineResult& r) {
   std::ostringstream md;
   const auto counts = r.training_data.counts();
   md << "# Learned models report (configuration `" << c.name << "`)\n\n"
+     << "Robot: " << robot::identify(c.robot) << ", from " << c.robot.source << ".\n\n"
      << "Data: " << r.training_data.size() << " simulated samples (" << r.training_data.uniform_count
      << " uniform, " << r.training_data.adaptive_count - r.training_data.planned_count
      << " placed on the boundary by bisection"

@@ -209,8 +209,8 @@ Description load(const std::string& path) {
   return parse(ss.str(), path);
 }
 
-const Description& paper() {
-  static const Description d = parse(paper_text(), "built-in aslip-paper");
+const Description& builtin() {
+  static const Description d = parse(builtin_text(), std::string("built-in ") + builtin_file());
   return d;
 }
 
@@ -235,8 +235,8 @@ Model nondimensional(const Description& d) {
   return m;
 }
 
-const Model& paper_model() {
-  static const Model m = nondimensional(paper());
+const Model& builtin_model() {
+  static const Model m = nondimensional(builtin());
   return m;
 }
 

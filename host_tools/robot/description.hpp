@@ -1,6 +1,6 @@
 // A robot description file (robots/<name>.json): a hopper's physical parameters in SI, its
 // actuator limits, safe state-action box, goal tolerance and weights. Every tool reads the
-// robot from one (--robot FILE; the default is the paper's, compiled in) and works in the
+// robot from one (--robot FILE; the default is the build's, compiled in) and works in the
 // model's nondimensional units internally: lengths over the leg's rest length L0, speeds over
 // sqrt(g L0), times over sqrt(L0 / g), stiffness k = K L0 / (m g).
 #pragma once
@@ -41,7 +41,7 @@ struct Description {
   double objective_height = 0, objective_speed = 0;
   std::array<double, 4> margin_weights{};  // over (apex height, forward speed, leg angle, leg extension)
 
-  std::string source;      // the file it came from, or "built-in aslip-paper"
+  std::string source;      // the file it came from, or "built-in aslip-paper.json"
   std::uint64_t hash = 0;  // FNV-1a 64 of the canonical text (whitespace, key order and comment ignored)
 
   double length_scale() const { return leg_rest_length; }
@@ -72,14 +72,16 @@ struct Model {
 Description parse(const std::string& text, const std::string& source);
 // Reads and parses a file. Throws DescriptionError (also when it cannot be read).
 Description load(const std::string& path);
-// robots/aslip-paper.json, compiled in: the default robot of every tool.
-const Description& paper();
-// The description's text as compiled in (for the test that it is the file in robots/).
-const char* paper_text();
+// The build's robot (CMake FMP_ROBOT, by default robots/aslip-paper.json), compiled in: every
+// tool's default, and the robot of the build's model headers.
+const Description& builtin();
+// Its text as compiled in, and the file name it came from.
+const char* builtin_text();
+const char* builtin_file();
 
 Model nondimensional(const Description& d);
-// nondimensional(paper()), computed once.
-const Model& paper_model();
+// nondimensional(builtin()), computed once.
+const Model& builtin_model();
 // Model units -> SI, for what a person reads.
 double height_si(const Description& d, double y);
 double speed_si(const Description& d, double xd);

@@ -325,6 +325,10 @@ class Specific(unittest.TestCase):
         self.assertIn("fmpnosuch0", r.stderr)
         r = run(["--horizon", "5"])
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        # Another robot's description is refused before the bus is opened.
+        r = run(["--iface", "fmpnosuch0", "--robot", os.path.join(SOURCE, "robots", "small-hopper.json")])
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        self.assertIn("this build's models were trained for aslip-paper", r.stderr)
 
     def rows_hil_plant(self):
         r = run(["--iface", "fmpnosuch0", "--steps", "1"])
@@ -338,10 +342,21 @@ class Specific(unittest.TestCase):
                            (["--iface-down", "10:0"], "--iface-down"),
                            (["--iface-down", "10:3,12:1"], "overlap"),
                            (["--iface-down", "10:2", "--node-restart", "12:1", "--node-pid-file", "p"], "overlap"),
-                           (["--clock", "realtime", "--clock-step", "10:5"], "lockstep")):
+                           (["--clock", "realtime", "--clock-step", "10:5"], "lockstep"),
+                           (["--y0", "1.3"], "state box"),
+                           (["--robot", os.path.join(SOURCE, "robots", "small-hopper.json"), "--y0", "0.8"], "state box"),
+                           (["--goal-box", "0.7,1.1,-0.5,0.5"], "state box")):
             r = run(args)
             self.assertEqual(r.returncode, EXIT_USAGE, args)
             self.assertIn(word, r.stderr, args)
+        # The plant simulates any robot: a malformed description is refused by name.
+        with open(os.path.join(SOURCE, "robots", "aslip-paper.json")) as f:
+            desc = json.load(f)
+        desc["physical"]["friction_coefficient"] = -0.5
+        broken = self.path("broken.json", json.dumps(desc))
+        r = run(["--robot", broken])
+        self.assertEqual(r.returncode, EXIT_BAD_INPUT, r.stderr)
+        self.assertIn("field 'physical.friction_coefficient': must be > 0", r.stderr)
 
 
 if __name__ == "__main__":

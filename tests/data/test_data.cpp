@@ -18,7 +18,7 @@ using namespace fmp;
 using namespace fmp::data;
 
 namespace {
-const robot::Model kPaper = robot::nondimensional(robot::paper());
+const robot::Model kPaper = robot::nondimensional(robot::builtin());
 // The paper's W (spec §6), written out: the labels must use the robot's weights.
 constexpr std::array<double, 4> kPaperWeights{6.25, 0.25, 0.309, 2.5};
 double weighted_distance(const Pair& a, const Pair& b) {
@@ -100,7 +100,7 @@ TEST_CASE("datasets round-trip through .npy + JSON and bad files are refused", "
   const std::string dir = temp_dir("dataset");
   Dataset ds = sample_uniform(500, 9, kPaper, 2);
   label_margins(ds, kPaper.margin_weights, 2);
-  save_dataset(dir, ds, robot::paper());
+  save_dataset(dir, ds, robot::builtin());
   const Dataset back = load_dataset(dir);
   REQUIRE(back.hash() == ds.hash());
   REQUIRE(back.seed == 9);

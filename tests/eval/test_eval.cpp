@@ -261,7 +261,7 @@ TEST_CASE("ground truth: every feasible task is valid or lost for one cause, wit
     CHECK(run.truth_of(t, 4) == nullptr);  // only the cells' horizons
     if (truth->verdict != feasibility::Verdict::feasible) continue;
     double y = 0, xd = 0;
-    CHECK(feasibility::rollout(robot::paper_model(), tasks[t].y0, tasks[t].xd0, truth->alpha, truth->dL, y, xd));
+    CHECK(feasibility::rollout(robot::builtin_model(), tasks[t].y0, tasks[t].xd0, truth->alpha, truth->dL, y, xd));
     CHECK(within_goal_tolerance(y, xd, tasks[t].yg, tasks[t].xdg));
   }
   cfg.ground_truth = false;

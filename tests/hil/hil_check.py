@@ -5,6 +5,7 @@ candump decode (NAME.decode.json).
                [--max-falls N] [--max-fall-pct P] [--exact-faults] [--exact-log]
                [--min-junk-fps F] [--min-rejected N] [--min-logged-share S] [--models DIR]
                [--max-handback N] [--max-outage-answer N] [--max-late N] [--clock-steps K]
+               [--min-plan-pct P]
 
 Lockstep runs (the plant owns the bus clock) are judged on what the run controls, exactly:
   --exact-faults  every fault the plant injected is seen by the node as that fault: corrupted
@@ -21,6 +22,7 @@ Lockstep runs (the plant owns the bus clock) are judged on what the run controls
   --max-late      answers that came after their step (after an outage the node answers the
                   apexes it missed from predictions, late): at most N (default 0).
   --clock-steps   the plant stepped the bus clock K times and the node counted K clock steps.
+  --min-plan-pct  at least P % of the answers were plans (not fallbacks).
 Wall-clock figures (latency, junk rate) are printed, and asserted only by the real-time
 options (--min-junk-fps, --min-logged-share), which no default test uses.
 Falls: --max-fall-pct / --max-falls are asserted only when the learned models are trained
@@ -44,6 +46,7 @@ ap.add_argument("--max-handback", type=int, default=None)
 ap.add_argument("--max-outage-answer", type=int, default=None)
 ap.add_argument("--max-late", type=int, default=0)
 ap.add_argument("--clock-steps", type=int, default=None)
+ap.add_argument("--min-plan-pct", type=float, default=None)
 a = ap.parse_args()
 p = os.path.join(a.out, a.name)
 fails = []
@@ -95,6 +98,9 @@ if lock:
     if s["late_answers"] > a.max_late: fails.append(f"late answers {s['late_answers']} > {a.max_late}")
 elif s["status_frames"] < 0.9 * s["answered"]:
     fails.append("PlannerStatus missing for > 10 % of answers")
+
+if a.min_plan_pct is not None and s["plans"] < a.min_plan_pct / 100.0 * max(1, s["answered"]):
+    fails.append(f"plans {s['plans']} of {s['answered']} answers, below {a.min_plan_pct} %")
 
 fm = s["faults_by_message"]
 junk = s["junk"]

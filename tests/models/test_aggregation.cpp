@@ -55,8 +55,8 @@ TEST_CASE("aggregation plans with run-time weights exactly as the firmware plann
   const train::Model P = from_header<models::ReturnMapModel>(), M = from_header<models::FailureMarginModel>();
   constexpr std::size_t kTasks = 96;
   constexpr std::uint64_t kSeed = 77;
-  const models::PlannedTasks a = models::plan_tasks(robot::paper(), P, M, kTasks, 0.01, kSeed, 2);
-  const models::PlannedTasks b = models::plan_tasks(robot::paper(), P, M, kTasks, 0.01, kSeed, 1);
+  const models::PlannedTasks a = models::plan_tasks(robot::builtin(), P, M, kTasks, 0.01, kSeed, 2);
+  const models::PlannedTasks b = models::plan_tasks(robot::builtin(), P, M, kTasks, 0.01, kSeed, 1);
   REQUIRE(a.tasks == kTasks);
   CHECK(a.solved == b.solved);
   CHECK(a.pairs == b.pairs);  // thread count does not matter
@@ -95,8 +95,8 @@ TEST_CASE("aggregation plans with run-time weights exactly as the firmware plann
 
   train::Model narrow = M;
   narrow.width = 32;
-  CHECK_THROWS_AS(models::plan_tasks(robot::paper(), P, narrow, 4, 0.01, kSeed, 1), std::invalid_argument);
-  CHECK_THROWS_AS(models::plan_tasks(robot::paper(), P, M, 4, 5.0, kSeed, 1), std::invalid_argument);
+  CHECK_THROWS_AS(models::plan_tasks(robot::builtin(), P, narrow, 4, 0.01, kSeed, 1), std::invalid_argument);
+  CHECK_THROWS_AS(models::plan_tasks(robot::builtin(), P, M, 4, 5.0, kSeed, 1), std::invalid_argument);
 }
 
 namespace {
@@ -116,7 +116,7 @@ TEST_CASE("the planner's default margin threshold is the margin header's calibra
 }
 
 TEST_CASE("anchored samples bisect from each anchor towards the other class", "[models][data]") {
-  const robot::Model p = robot::nondimensional(robot::paper());
+  const robot::Model p = robot::nondimensional(robot::builtin());
   data::Dataset a = data::sample_uniform(3000, 9, p, 1), b = data::sample_uniform(3000, 9, p, 2);
   std::vector<data::Pair> anchors;
   for (std::uint64_t i = 0; i < 200; ++i) anchors.push_back(data::uniform_pair(p, 1234, i));

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fmp/footstep_planner.hpp"
+#include "fmp/node.hpp"
 #include "fmp/models/failure_margin.hpp"
 #include "fmp/models/return_map.hpp"
 #include "robot/description.hpp"
@@ -77,13 +78,13 @@ TEST_CASE("robot: the paper's description is the spec's model, in its units", "[
 }
 
 TEST_CASE("robot: the compiled-in default is robots/aslip-paper.json", "[robot]") {
-  CHECK(std::string(robot::paper_text()) == read(kPaperPath));
-  CHECK(robot::paper().hash == robot::load(kPaperPath).hash);
-  CHECK(robot::paper().source == "built-in aslip-paper");
+  CHECK(std::string(robot::builtin_text()) == read(kPaperPath));
+  CHECK(robot::builtin().hash == robot::load(kPaperPath).hash);
+  CHECK(robot::builtin().source == "built-in aslip-paper.json");
 }
 
 TEST_CASE("robot: the committed model headers were trained for the paper's robot", "[robot]") {
-  const RobotData expect = robot::robot_data(robot::paper());
+  const RobotData expect = robot::robot_data(robot::builtin());
   for (const RobotData& r : {models::ReturnMapModel::robot, models::FailureMarginModel::robot}) {
     CHECK(std::string(r.name) == "aslip-paper");
     CHECK(r.hash == expect.hash);
@@ -188,4 +189,38 @@ TEST_CASE("robot: malformed descriptions are refused with the file, the field an
   }
   // Both committed descriptions are accepted.
   CHECK_NOTHROW(robot::load(kSmallPath));
+}
+
+namespace {
+// Two model stand-ins (only their robot data matters to the checks below).
+constexpr RobotData kRobotA = {"a", 1, {0.8, 1.2}, {-1, 1}, {-0.6, 0.6}, {-0.05, 0.15}, 0.01, 0.02, 6.25, 0.25,
+                               {6.25, 0.25, 0.309, 2.5}};
+constexpr RobotData kRobotB = {"b", 2, {0.8, 1.2}, {-1, 1}, {-0.6, 0.6}, {-0.05, 0.15}, 0.01, 0.02, 6.25, 0.25,
+                               {6.25, 0.25, 0.309, 2.5}};
+constexpr RobotData kTooTall = {"tall", 3, {0.8, 2.5}, {-1, 1}, {-0.6, 0.6}, {-0.05, 0.15}, 0.01, 0.02, 6.25, 0.25,
+                                {6.25, 0.25, 0.309, 2.5}};
+struct ModelA {
+  static constexpr RobotData robot = kRobotA;
+};
+struct ModelB {
+  static constexpr RobotData robot = kRobotB;
+};
+struct RuntimeRobotModel {  // robot data filled at run time, as the aggregation's networks
+  static inline RobotData robot = kRobotA;
+};
+}  // namespace
+
+TEST_CASE("robot: mismatched models and boxes the bus cannot carry are refused at compile time", "[robot]") {
+  // FootstepPlanner static_asserts robots_may_match, PlannerNode robot_may_fit_protocol.
+  static_assert(planner_detail::robots_may_match<ModelA, ModelA>());
+  static_assert(!planner_detail::robots_may_match<ModelA, ModelB>());
+  static_assert(planner_detail::robots_may_match<models::ReturnMapModel, models::FailureMarginModel>());
+  // Run-time robot data cannot be judged by the compiler: setup() checks it.
+  static_assert(!planner_detail::ConstantRobot<RuntimeRobotModel>::value);
+  static_assert(planner_detail::robots_may_match<RuntimeRobotModel, ModelB>());
+  static_assert(node_detail::robot_fits_protocol(models::FailureMarginModel::robot));
+  static_assert(node_detail::robot_fits_protocol(kRobotA));
+  static_assert(!node_detail::robot_fits_protocol(kTooTall));  // the Y signal ends at 2.0
+  CHECK(same_robot(kRobotA, kRobotA));
+  CHECK_FALSE(same_robot(kRobotA, kRobotB));
 }
