@@ -100,6 +100,9 @@ stage "4. HIL, $hil_steps lockstep steps"
 if [ ! -x "$out/build/bin/hil_plant" ]; then
   echo "robot-chain[$name]: no SocketCAN here, HIL skipped"
 else
+  # The plot in SI: the description's L0 and sqrt(g L0).
+  FMP_HIL_PLOT_SI=$(python3 -c 'import json, sys; p = json.load(open(sys.argv[1]))["physical"]; L = p["leg_rest_length_m"]; print(L, (p["gravity_m_per_s2"] * L) ** 0.5)' "$robot")
+  export FMP_HIL_PLOT_SI
   /bin/sh "$here/tests/hil/hil_scenario.sh" "$here/host_tools/hil/run-in-guest.sh" 600 "$out/build/bin" "$out/hil" \
     "$name" "--all-answered --max-misses 0 --exact-log --min-plan-pct 90" --node "--clock plant --horizon 4 --budget-us 20000 --margin on" \
     -- --robot "$robot" --steps "$hil_steps" --seed 1 --goal-every 20

@@ -1,7 +1,7 @@
 // plan: footstep plans for tasks y0,xd0,yg,xdg (CSV on stdin, optional header), one row each.
 //   plan [--horizon N] [--objective state|none] [--margin on|off] [--epsilon E]
 //        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
-//        [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE]
+//        [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE] [--si]
 // --time-budget-us: each solve stops with status time_limit once B us of wall time are spent
 // (solve_us shows the time each took); a0_safe says whether the first action of the plan, a
 // time_limit one included, is in the box with M(s0, a0) >= epsilon. The plans then depend on
@@ -18,8 +18,13 @@
 
 using namespace fmp;
 
+// Model units <-> SI (lengths over L0, speeds over sqrt(g L0)); identity without --si.
+struct Units {
+  double length = 1, speed = 1;
+};
+
 template <typename Scalar>
-int run(const host::Args& args, int horizon, unsigned threads) {
+int run(const host::Args& args, int horizon, unsigned threads, const Units& u) {
   PlannerSettings<Scalar> s;
   const std::string obj = args.str("objective", "state"), margin = args.str("margin", "on");
   if (obj != "state" && obj != "none") throw host::UsageError("--objective must be 'state' or 'none'");
@@ -41,7 +46,12 @@ int run(const host::Args& args, int horizon, unsigned threads) {
   return host::run_csv_filter(std::cin, std::cout, std::cerr, "plan", {"y0", "xd0", "yg", "xdg"},
                               host::plan_csv_header(horizon),
                               [&](const std::vector<double>& r) {
-                                return host::plan_csv_row(host::plan_task<Scalar>(horizon, s, r[0], r[1], r[2], r[3]));
+                                host::PlanRecord p = host::plan_task<Scalar>(horizon, s, r[0] / u.length, r[1] / u.speed,
+                                                                            r[2] / u.length, r[3] / u.speed);
+                                for (double& v : p.dL) v *= u.length;
+                                for (double& v : p.y) v *= u.length;
+                                for (double& v : p.xd) v *= u.speed;
+                                return host::plan_csv_row(p);
                               },
                               threads);
 }
@@ -49,21 +59,26 @@ int run(const host::Args& args, int horizon, unsigned threads) {
 const char* kUsage =
     "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
     "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
-    "            [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE] < tasks.csv\n"
-    "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row, in model units.\n"
+    "            [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE] [--si] < tasks.csv\n"
+    "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row, in model units\n"
+    "(lengths / L0, speeds / sqrt(g L0)), or with --si in m and m/s (angles in rad throughout;\n"
+    "min_margin and --goal-tolerance stay in model units).\n"
     "--robot FILE: the robot description; it must be the one this build's models were trained for\n"
     "(default: the paper's, robots/aslip-paper.json).\n";
 
 int main(int argc, char** argv) {
   return host::run_tool("plan", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads",
-                                    "time-budget-us", "goal-tolerance", "robot"});
-    (void)host::robot_option(args, models::FailureMarginModel::robot);  // refuses another robot's description
+                                    "time-budget-us", "goal-tolerance", "robot"},
+                    {"si"});
+    const robot::Description d = host::robot_option(args, models::FailureMarginModel::robot);
+    Units u;
+    if (args.has("si")) u = Units{d.length_scale(), d.speed_scale()};
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));
     const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
     const std::string prec = args.str("precision", "double");
-    if (prec == "double") return run<double>(args, horizon, threads);
-    if (prec == "float") return run<float>(args, horizon, threads);
+    if (prec == "double") return run<double>(args, horizon, threads, u);
+    if (prec == "float") return run<float>(args, horizon, threads, u);
     throw host::UsageError("--precision must be 'double' or 'float'");
   });
 }

@@ -44,7 +44,9 @@ DecodeStatus dec(const Frame& f, Msg& m, std::uint8_t& c) {
 }
 }  // namespace
 
-bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print) {
+bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print, const PrintUnits& u) {
+  const char* lu = u.si ? " m" : "";
+  const char* su = u.si ? " m/s" : "";
   std::FILE* in = std::fopen(path.c_str(), "r");
   if (!in) return false;
   char line[512];
@@ -75,21 +77,22 @@ bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print
       case kApexStateId: {
         ApexState x;
         if ((st = dec(f, x, c)) == DecodeStatus::ok)
-          std::snprintf(text, sizeof text, "Mode=%u ApexSeq=%u Y=%.4f Xd=%.6f", unsigned(x.mode), x.apex_seq, x.y, x.xd);
+          std::snprintf(text, sizeof text, "Mode=%u ApexSeq=%u Y=%.4f%s Xd=%.6f%s", unsigned(x.mode), x.apex_seq,
+                        x.y * u.length, lu, x.xd * u.speed, su);
         break;
       }
       case kPlannedActionId: {
         PlannedAction x;
         if ((st = dec(f, x, c)) == DecodeStatus::ok)
-          std::snprintf(text, sizeof text, "Fallback=%d Source=%u ApexSeq=%u Alpha=%.5f DeltaL=%.5f", x.fallback ? 1 : 0,
-                        unsigned(x.source), x.apex_seq, x.alpha, x.delta_l);
+          std::snprintf(text, sizeof text, "Fallback=%d Source=%u ApexSeq=%u Alpha=%.5f DeltaL=%.5f%s", x.fallback ? 1 : 0,
+                        unsigned(x.source), x.apex_seq, x.alpha, x.delta_l * u.length, lu);
         break;
       }
       case kGoalCommandId: {
         GoalCommand x;
         if ((st = dec(f, x, c)) == DecodeStatus::ok)
-          std::snprintf(text, sizeof text, "Horizon=%u GoalId=%u YGoal=%.4f XdGoal=%.6f", unsigned(x.horizon), x.goal_id,
-                        x.y_goal, x.xd_goal);
+          std::snprintf(text, sizeof text, "Horizon=%u GoalId=%u YGoal=%.4f%s XdGoal=%.6f%s", unsigned(x.horizon),
+                        x.goal_id, x.y_goal * u.length, lu, x.xd_goal * u.speed, su);
         break;
       }
       case kPlannerStatusId: {

@@ -189,6 +189,11 @@ class Specific(unittest.TestCase):
         r = run(["--time-budget-us", "-5"], stdin="1.05,0.3,1.08,0.6\n")
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
         self.check_robot_option([], "1.05,0.3,1.08,0.6\n", plans=True)
+        # The paper's robot has L0 = 1 m and g = 1 m/s^2: its SI plan is its model-unit plan.
+        task = "1.05,0.3,1.08,0.6\n"
+        def without_time(out):  # solve_us is wall-clock
+            return [",".join(c for i, c in enumerate(line.split(",")) if i != 2) for line in out.splitlines()]
+        self.assertEqual(without_time(run(["--si"], task).stdout), without_time(run([], task).stdout))
         # A goal just out of the exact planner's reach (Table I task 176, seed 1): infeasible
         # exactly, planned within the goal box with --goal-tolerance.
         task = "y0,xd0,yg,xdg\n1.1380457034814966,-0.3777317264463762,0.88765671538233659,-0.15170260918371481\n"
@@ -317,6 +322,20 @@ class Specific(unittest.TestCase):
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
         r = run([empty, "--min-ok", "0", "--json", "/proc/fmp_no_such_dir/s.json"])
         self.assertEqual(r.returncode, EXIT_FAILED, r.stderr)
+        # --si: the bus's model units times the robot's L0 = 0.5 m and sqrt(g L0) (frames of a
+        # small-hopper HIL run).
+        log = self.path("three.log", "(1797942531.266691) vcan0 110#DC000100192DA60E\n"
+                                     "(1797942531.267915) vcan0 100#A20000009A290000\n"
+                                     "(1797942531.282588) vcan0 101#4E000000FEFAEA14\n")
+        model = run([log, "--print"]).stdout.splitlines()
+        self.assertIn("ApexState Counter=0 Mode=0 ApexSeq=0 Y=1.0650 Xd=0.000000", model[1])
+        small = os.path.join(SOURCE, "robots", "small-hopper.json")
+        si = run([log, "--print", "--si", "--robot", small]).stdout.splitlines()
+        self.assertIn("Y=0.5325 m Xd=0.000000 m/s", si[1])
+        self.assertIn("YGoal=0.5773 m XdGoal=%.6f m/s" % (0.46875 * (9.81 * 0.5) ** 0.5), si[0])
+        self.assertIn("DeltaL=0.02677 m", si[2])
+        r = run([log, "--robot", small])
+        self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
 
     def rows_planner_node(self):
         # No such interface (or no CAN in this kernel): the job cannot start.

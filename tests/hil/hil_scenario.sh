@@ -13,7 +13,10 @@ echo "hil_scenario[$NAME]: guest run exit $rc, wall $(( $(date +%s) - start )) s
 [ $rc -eq 77 ] && exit 77
 [ $rc -eq 0 ] || { echo "hil_scenario[$NAME]: FAIL (a process crashed, failed or the log did not decode)"; exit 1; }
 if command -v gnuplot > /dev/null 2>&1; then
-  gnuplot -e "csv='$OUT/$NAME.csv'; out='$OUT/$NAME.png'; title='$NAME'" "$here/../../host_tools/hil/plot_run.gp" 2> /dev/null &&
+  # FMP_HIL_PLOT_SI="L0 SPEED" (m, m/s): draw the apex states in SI (plot_run.gp).
+  si=""
+  [ -n "${FMP_HIL_PLOT_SI:-}" ] && si=$(echo "$FMP_HIL_PLOT_SI" | awk '{printf "length=%s; speed=%s;", $1, $2}')
+  gnuplot -e "csv='$OUT/$NAME.csv'; out='$OUT/$NAME.png'; title='$NAME'; $si" "$here/../../host_tools/hil/plot_run.gp" 2> /dev/null &&
     echo "hil_scenario[$NAME]: plot $OUT/$NAME.png"
 fi
 # shellcheck disable=SC2086
