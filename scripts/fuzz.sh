@@ -16,7 +16,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
-all_targets=(fuzz_can_decode fuzz_node fuzz_csv fuzz_qp_file fuzz_model_file fuzz_npy)
+all_targets=(fuzz_can_decode fuzz_node fuzz_csv fuzz_qp_file fuzz_model_file fuzz_npy fuzz_robot)
 if [ $# -lt 1 ] || { [ "$1" != --smoke ] && { ! [[ "$1" =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ]; }; }; then
   echo "usage: $0 SECONDS|--smoke [TARGET...]   targets: ${all_targets[*]}" >&2
   exit 2

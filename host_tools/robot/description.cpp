@@ -106,11 +106,12 @@ Description parse(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message names the line and column of the first bad byte.
+  } catch (const json::exception& e) {
+    // nlohmann's message names the line and column of the first bad byte (a parse_error), or
+    // the number that does not fit a double (an out_of_range).
     std::string what = e.what();
-    const auto p = what.find("parse error");
-    throw DescriptionError(source + ": not valid JSON: " + (p == std::string::npos ? what : what.substr(p)));
+    const auto p = what.find("] ");
+    throw DescriptionError(source + ": not valid JSON: " + (p == std::string::npos ? what : what.substr(p + 2)));
   }
   Description d;
   d.source = source;
@@ -192,6 +193,22 @@ Description parse(const std::string& text, const std::string& source) {
     throw DescriptionError(source + ": field 'state_box.apex_height_m': its top (" + num(d.apex_height.hi) +
                            " m) is at or below the lowest touchdown height L0 cos(alpha) = " +
                            num(lowest_touchdown) + " m: no step from the box can touch down");
+
+  // Values each within range can still combine into model units that are not numbers (a
+  // stiffness of 1e300 N/m over a 1e-300 kg mass): refuse them here, not in the simulator.
+  {
+    const Model m = nondimensional(d);
+    const double scaled[] = {m.params.stiffness, m.params.stance_timeout, m.y.lo, m.y.hi, m.xd.lo, m.xd.hi,
+                             m.dL.lo, m.dL.hi, m.goal_tolerance_y, m.goal_tolerance_xd};
+    for (double v : scaled)
+      if (!std::isfinite(v))
+        throw DescriptionError(source + ": field 'physical': the values do not scale to finite model units "
+                                        "(k = K L0 / (m g), lengths / L0, speeds / sqrt(g L0), times / sqrt(L0 / g))");
+    if (!(m.params.stiffness > 0) || !(m.params.stance_timeout > 0) || !(m.y.lo < m.y.hi) || !(m.xd.lo < m.xd.hi) ||
+        !(m.dL.lo < m.dL.hi) || !(m.goal_tolerance_y > 0) || !(m.goal_tolerance_xd > 0))
+      throw DescriptionError(source + ": field 'physical': the values underflow in model units (a box or a "
+                                      "stiffness that scales to zero width)");
+  }
 
   // The canonical text: sorted keys, no whitespace, the comment left out.
   json canonical = j;

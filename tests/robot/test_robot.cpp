@@ -181,6 +181,19 @@ TEST_CASE("robot: malformed descriptions are refused with the file, the field an
     CHECK_THAT(std::string(e.what()), Contains("broken.json: not valid JSON"));
     CHECK_THAT(std::string(e.what()), Contains("line 3"));
   }
+  // Found by fuzz_robot: a number that overflows a double was an uncaught nlohmann exception.
+  try {
+    robot::parse("{\"name\": 1e400}", "huge.json");
+    FAIL("accepted");
+  } catch (const robot::DescriptionError& e) {
+    CHECK_THAT(std::string(e.what()), Contains("huge.json: not valid JSON: number overflow"));
+  }
+  // Each value in range, together not a number in model units: k = K L0 / (m g) overflows.
+  CHECK_THAT(error_after([](json& j) {
+               j["physical"]["mass_kg"] = 1e-300;
+               j["physical"]["leg_stiffness_n_per_m"] = 1e300;
+             }),
+             Contains("field 'physical': the values do not scale to finite model units"));
   try {
     robot::load("/nonexistent/robot.json");
     FAIL("accepted");

@@ -31,13 +31,22 @@ target_include_directories(fuzz_instrumented INTERFACE
   ${FMP_ROOT}/firmware/include ${FMP_ROOT}/firmware/models ${FMP_ROOT}/host_tools ${FUZZ_DIR})
 target_link_libraries(fuzz_instrumented INTERFACE Eigen3::Eigen)
 
-# The host readers, compiled from their sources here (the main build's targets are GCC's).
+# The host readers, compiled from their sources here (the main build's targets are GCC's). The
+# robot reader's compiled-in default is generated as in the main build.
+file(READ ${FMP_ROOT}/robots/aslip-paper.json FMP_BUILTIN_ROBOT_JSON)
+set(FMP_BUILTIN_ROBOT_FILE aslip-paper.json)
+configure_file(${FMP_ROOT}/host_tools/robot/builtin_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_text.cpp @ONLY)
 add_library(fuzz_host_readers STATIC
   ${FMP_ROOT}/host_tools/common/csv.cpp
   ${FMP_ROOT}/host_tools/qp_io/qp_io.cpp
   ${FMP_ROOT}/host_tools/data/npy.cpp
-  ${FMP_ROOT}/host_tools/train/model.cpp)
+  ${FMP_ROOT}/host_tools/train/model.cpp
+  ${FMP_ROOT}/host_tools/robot/description.cpp
+  ${FMP_ROOT}/host_tools/sim/aslip.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/builtin_text.cpp)
 target_link_libraries(fuzz_host_readers PUBLIC fuzz_instrumented)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(fuzz_host_readers PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(fuzz_host_readers PRIVATE -O1)
 
 find_package(Threads REQUIRED)
@@ -65,3 +74,4 @@ fmp_add_fuzzer(fuzz_csv)
 fmp_add_fuzzer(fuzz_qp_file)
 fmp_add_fuzzer(fuzz_model_file)
 fmp_add_fuzzer(fuzz_npy)
+fmp_add_fuzzer(fuzz_robot)
