@@ -42,14 +42,10 @@ struct Units {
   }
 };
 
-robot::Description robot_of(const host::Args& args) {
-  return args.has("robot") ? host::load_robot(args.str("robot")) : robot::builtin();
-}
-
 int cmd_step(int argc, char** argv) {
   host::Args args(argc, argv, 2, {"threads", "robot"}, {"si"});
   const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
-  const robot::Description description = robot_of(args);
+  const robot::Description description = host::robot_option(args);
   const robot::Model robot = robot::nondimensional(description);
   const Units u(description, args.has("si"));
   std::atomic<long> outside{0};
@@ -105,7 +101,7 @@ void write_plot(const std::string& csv, const std::string& png, bool si) {
 
 int cmd_trajectory(int argc, char** argv) {
   host::Args args(argc, argv, 2, {"y", "xd", "alpha", "dL", "hops", "dt", "out", "plot", "robot"}, {"si"});
-  const robot::Description description = robot_of(args);
+  const robot::Description description = host::robot_option(args);
   const Units u(description, args.has("si"));
   double y = args.required_number("y") / u.length, xd = args.required_number("xd") / u.speed;
   const double alpha = args.required_number("alpha"), dL = args.required_number("dL") / u.length;
