@@ -52,6 +52,7 @@ void BM_plan(benchmark::State& state) {
   s.objective = state.range(1) != 0 ? fmp::PlannerObjective::state : fmp::PlannerObjective::none;
   s.sqp.hessian = state.range(2) != 0 ? fmp::SqpHessian::exact : fmp::SqpHessian::bfgs;
   s.restart_on_infeasible = state.range(3) != 0;
+  s.cold_start_newton_steps = static_cast<int>(state.range(4));
   if (planner.setup(s) != fmp::Status::solved) {
     state.SkipWithError("setup failed");
     return;
@@ -125,12 +126,14 @@ void BM_replan(benchmark::State& state) {
 }
 
 // Args: margin (1 on, 0 off), objective (1 state, 0 none), Hessian (1 exact, 0 BFGS),
-// restart on infeasible (1 on, the default; 0 off).
+// restart on infeasible (1 on, the default; 0 off), Newton steps of the cold guess (0, the
+// default; 2 beside it).
 #define FMP_PLAN_BENCH(S, N)                                                                              \
   BENCHMARK_TEMPLATE(BM_plan, S, N)                                                                       \
-      ->ArgNames({"margin", "state_obj", "exact", "restart"})                                             \
-      ->Args({1, 1, 1, 1})->Args({1, 1, 1, 0})->Args({1, 1, 0, 0})->Args({1, 0, 1, 1})->Args({1, 0, 1, 0})  \
-      ->Args({1, 0, 0, 0})->Args({0, 1, 1, 0})                                                            \
+      ->ArgNames({"margin", "state_obj", "exact", "restart", "newton"})                                   \
+      ->Args({1, 1, 1, 1, 0})->Args({1, 1, 1, 1, 2})->Args({1, 1, 1, 0, 0})->Args({1, 1, 0, 0, 0})        \
+      ->Args({1, 0, 1, 1, 0})->Args({1, 0, 1, 1, 2})->Args({1, 0, 1, 0, 0})->Args({1, 0, 0, 0, 0})        \
+      ->Args({0, 1, 1, 0, 0})                                                                             \
       ->Unit(benchmark::kMicrosecond);                                                                    \
   BENCHMARK_TEMPLATE(BM_replan, S, N)->Unit(benchmark::kMicrosecond);
 FMP_PLAN_BENCH(double, 3)

@@ -814,13 +814,15 @@ def sec_hs(d):
 
 
 PLAN_VARIANTS = [
-    ("margin:1/state_obj:1/exact:1/restart:1", "state objective (the default)"),
-    ("margin:1/state_obj:1/exact:1/restart:0", "state objective, restart off"),
-    ("margin:1/state_obj:1/exact:0/restart:0", "state objective, BFGS, restart off"),
-    ("margin:1/state_obj:0/exact:1/restart:1", "no objective"),
-    ("margin:1/state_obj:0/exact:1/restart:0", "no objective, restart off"),
-    ("margin:1/state_obj:0/exact:0/restart:0", "no objective, BFGS, restart off"),
-    ("margin:0/state_obj:1/exact:1/restart:0", "no margin, state objective, restart off"),
+    ("margin:1/state_obj:1/exact:1/restart:1/newton:0", "state objective (the default)"),
+    ("margin:1/state_obj:1/exact:1/restart:1/newton:2", "state objective, Newton cold guess"),
+    ("margin:1/state_obj:1/exact:1/restart:0/newton:0", "state objective, restart off"),
+    ("margin:1/state_obj:1/exact:0/restart:0/newton:0", "state objective, BFGS, restart off"),
+    ("margin:1/state_obj:0/exact:1/restart:1/newton:0", "no objective"),
+    ("margin:1/state_obj:0/exact:1/restart:1/newton:2", "no objective, Newton cold guess"),
+    ("margin:1/state_obj:0/exact:1/restart:0/newton:0", "no objective, restart off"),
+    ("margin:1/state_obj:0/exact:0/restart:0/newton:0", "no objective, BFGS, restart off"),
+    ("margin:0/state_obj:1/exact:1/restart:0/newton:0", "no margin, state objective, restart off"),
 ]
 
 

@@ -60,6 +60,9 @@ PlannedTasks plan_with(const robot::Description& description, const train::Model
     if (!planner) planner = std::make_unique<Planner>();
     PlannerSettings<double> s;
     s.epsilon = epsilon;
+    // The committed models were aggregated and calibrated by the planner before its restart at
+    // the iteration cap; kept, so that `build_models --config full` regenerates them bit for bit.
+    s.restart_on_iteration_limit = false;
     s.objective = i % 2 == 0 ? PlannerObjective::none : PlannerObjective::state;
     if (planner->setup(s) != Status::solved) return;  // validated above
     auto u = [&](unsigned c) { return data::uniform01(seed, i, c); };

@@ -140,6 +140,13 @@ TEST_CASE("bad input and bad settings give a status and defined outputs", "[plan
   s.replan_max_iter = 0;
   CHECK(planner->setup(s) == Status::bad_settings);
   s.replan_max_iter = 20;
+  s.cold_start_newton_steps = -1;
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.cold_start_newton_steps = 9;
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.cold_start_newton_steps = 0;
+  REQUIRE(planner->setup(s) == Status::solved);
+  s.cold_start_newton_steps = 8;
   REQUIRE(planner->setup(s) == Status::solved);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK(planner->plan({nan, 0.5}, {1.05, 0.5}, p) == Status::bad_input);
@@ -364,4 +371,86 @@ TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved 
   // The restart earns its cost: at least one first verdict `infeasible` becomes a valid plan.
   CHECK(rescued >= 1);
   CHECK(solved_with == solved_without + rescued);
+}
+
+TEMPLATE_TEST_CASE("the Newton cold guess meets the learned dynamics closer than the heuristic, and saves iterations",
+                   "[planner]", double, float) {
+  using S = TestType;
+  using V = Eigen::Matrix<S, 2, 1>;
+  using Planner = FootstepPlanner<S, 4>;
+  auto newton = std::make_unique<Planner>();
+  auto heuristic = std::make_unique<Planner>();
+  PlannerSettings<S> s;
+  REQUIRE(s.cold_start_newton_steps == 0);  // the default: the heuristic alone
+  REQUIRE(heuristic->setup(s) == Status::solved);
+  s.cold_start_newton_steps = 2;
+  REQUIRE(newton->setup(s) == Status::solved);
+  const Mlp<S, models::ReturnMapModel> P;
+  using Box = typename Planner::Box;
+  // Sum over the hops of |P(s_n, a_n) - s_{n+1}|, s_n the guess's states (s_4 the goal).
+  auto residual = [&](const typename Planner::Nlp::Vec& x, const V& s0, const V& goal) {
+    S sum = S(0);
+    V s = s0;
+    for (int n = 0; n < 4; ++n) {
+      const V next = n + 1 < 4 ? V(x.template segment<2>(Planner::Nlp::state_index(n + 1))) : goal;
+      const S alpha = x(Planner::Nlp::action_index(n)), dL = x(Planner::Nlp::action_index(n) + 1);
+      CHECK(alpha >= Box::alpha_min());
+      CHECK(alpha <= Box::alpha_max());
+      CHECK(dL >= Box::dL_min());
+      CHECK(dL <= Box::dL_max());
+      typename Mlp<S, models::ReturnMapModel>::Input in;
+      typename Mlp<S, models::ReturnMapModel>::Output p;
+      in << s(0), s(1), alpha, dL;
+      REQUIRE(P.evaluate(in, p) == Status::solved);
+      sum += std::abs(p(1) - next(0)) + std::abs(p(2) - next(1));
+      s = next;
+    }
+    return sum;
+  };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> Y(0.8, 1.2), X(-1.0, 1.0);
+  int closer = 0, both_solved = 0;
+  long newton_iterations = 0, heuristic_iterations = 0;
+  const int tasks = 120;
+  for (int k = 0; k < tasks; ++k) {
+    const V s0(S(Y(rng)), S(X(rng))), goal(S(Y(rng)), S(X(rng)));
+    // The guesses' states agree (the heuristic's line); only the actions move.
+    const auto xn = newton->cold_guess(s0, goal), xh = Planner::initial_guess(s0, goal);
+    for (int n = 1; n < 4; ++n)
+      CHECK(xn.template segment<2>(Planner::Nlp::state_index(n)) == xh.template segment<2>(Planner::Nlp::state_index(n)));
+    closer += residual(xn, s0, goal) < residual(xh, s0, goal);
+    Plan<S, 4> a, b;
+    if (newton->plan(s0, goal, a) == Status::solved && heuristic->plan(s0, goal, b) == Status::solved) {
+      ++both_solved;
+      newton_iterations += a.iterations;
+      heuristic_iterations += b.iterations;
+    }
+  }
+  INFO(closer << " of " << tasks << " guesses closer; iterations on " << both_solved << " tasks solved by both: "
+              << newton_iterations << " Newton, " << heuristic_iterations << " heuristic");
+  CHECK(closer >= tasks * 9 / 10);
+  CHECK(both_solved > 40);
+  // Measured 16-35 % fewer (double, float) on 400 tasks (docs/design-notes.md); 10 % is the floor here.
+  CHECK(double(newton_iterations) < 0.9 * double(heuristic_iterations));
+}
+
+TEST_CASE("a cold solve that ends at its iteration cap is restarted, and the restart can solve it", "[planner]") {
+  // Task 833 of `evaluate --seed 1` (N = 4, state objective): from the heuristic cold guess the
+  // SQP cycles to its 100-iteration cap; the restart from the largest-margin first action
+  // solves it.
+  const Eigen::Vector2d s0(0.99850030899323539, -0.94159521138820801), goal(0.91997685143211028, -0.35786127021992464);
+  auto planner = std::make_unique<FootstepPlanner<double, 4>>();
+  PlannerSettings<double> s;
+  REQUIRE(s.restart_on_iteration_limit);  // the default
+  s.cold_start_newton_steps = 0;
+  s.restart_on_iteration_limit = false;
+  REQUIRE(planner->setup(s) == Status::solved);
+  Plan<double, 4> p;
+  REQUIRE(planner->plan(s0, goal, p) == Status::iteration_limit);
+  CHECK(p.iterations == s.sqp.max_iter);
+  s.restart_on_iteration_limit = true;
+  REQUIRE(planner->setup(s) == Status::solved);
+  REQUIRE(planner->plan(s0, goal, p) == Status::solved);
+  check_plan(p, s, s0, goal, 1e-6);
+  CHECK(p.min_margin >= s.epsilon - 1e-8);
 }

@@ -111,6 +111,8 @@ struct PlannerSettings {
   // Cold solves with margin constraints: after an infeasible verdict, solve once more from
   // FootstepPlanner::restart_guess within what is left of the time budget.
   bool restart_on_infeasible = true;
+  // The same restart after a cold solve that ends at its iteration cap (margin constraints on).
+  bool restart_on_iteration_limit = true;
   // Iteration cap of that restart (at most sqp.max_iter); one that does not solve keeps the
   // first verdict, so the restart only ever adds solved plans.
   int restart_max_iter = 50;
@@ -127,6 +129,11 @@ struct PlannerSettings {
   // error then lands the true apex outside it about half the time; the exact goal first keeps
   // that to the tasks that need it.
   bool exact_goal_first = true;
+  // Cold starts: damped Newton steps per hop on the learned return map, from the heuristic's
+  // action towards the one that reaches the heuristic's next state (0: the heuristic alone).
+  // Two cut the SQP iterations of solved cold plans by 16 % (double) and 35 % (float), but
+  // move Table I's verdicts task by task; not the default yet (docs/design-notes.md).
+  int cold_start_newton_steps = 0;
 
   static SqpSettings<Scalar> default_sqp() {
     SqpSettings<Scalar> s;
@@ -150,6 +157,7 @@ Status validate(const PlannerSettings<Scalar>& s) {
   if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
   if (!(s.precheck_slack == s.precheck_slack)) return Status::bad_settings;  // NaN
   if (s.restart_max_iter < 1 || s.replan_max_iter < 1) return Status::bad_settings;
+  if (s.cold_start_newton_steps < 0 || s.cold_start_newton_steps > 8) return Status::bad_settings;
   if (!(s.goal_tolerance_y >= Scalar(0) && s.goal_tolerance_y <= Scalar(1))) return Status::bad_settings;
   if (!(s.goal_tolerance_xd >= Scalar(0) && s.goal_tolerance_xd <= Scalar(1))) return Status::bad_settings;
   return validate(s.sqp);
@@ -549,6 +557,43 @@ class FootstepPlanner {
     return x;
   }
 
+  // The cold guess the solver starts from: initial_guess with each action moved by
+  // PlannerSettings::cold_start_newton_steps Newton steps on P(s_n, a) = s_{n+1} (the guess's
+  // states), kept in the action box. The dynamics rows then start nearly met, which the SQP
+  // would otherwise spend its first iterations on.
+  typename Nlp::Vec cold_guess(const Vec2& s0, const Vec2& goal) const {
+    typename Nlp::Vec x = initial_guess(s0, goal);
+    Vec2 s = s0;
+    for (int n = 0; n < N; ++n) {
+      const Vec2 target = Nlp::state_is_variable(n + 1) ? Vec2(x.template segment<2>(Nlp::state_index(n + 1))) : goal;
+      Vec2 a = x.template segment<2>(Nlp::action_index(n));
+      for (int k = 0; k < settings_.cold_start_newton_steps; ++k) {
+        typename Mlp<Scalar, PModel>::Input in;
+        typename Mlp<Scalar, PModel>::Output p;
+        typename Mlp<Scalar, PModel>::Jacobian J;
+        in << s(0), s(1), a(0), a(1);
+        if (nlp_.P.evaluate(in, p, J) != Status::solved) break;
+        const Vec2 r(p(1) - target(0), p(2) - target(1));
+        // d(y', xd')/d(alpha, dL): a 2 x 2 solve by Cramer's rule; a near-singular one ends it.
+        const Scalar a11 = J(1, 2), a12 = J(1, 3), a21 = J(2, 2), a22 = J(2, 3);
+        const Scalar det = a11 * a22 - a12 * a21;
+        const Scalar scale = std::abs(a11 * a22) + std::abs(a12 * a21);
+        if (!(std::abs(det) > Scalar(1e-3) * scale)) break;
+        Vec2 step((a22 * r(0) - a12 * r(1)) / det, (a11 * r(1) - a21 * r(0)) / det);
+        // At most a quarter of the action box per step: the guess's next state may be out of
+        // reach, and a full step towards it lands on the box's edge.
+        const Scalar reach = std::max(std::abs(step(0)) / (Box::alpha_max() - Box::alpha_min()),
+                                      std::abs(step(1)) / (Box::dL_max() - Box::dL_min()));
+        if (reach > Scalar(0.25)) step *= Scalar(0.25) / reach;
+        a(0) = clamp(a(0) - step(0), Box::alpha_min(), Box::alpha_max());
+        a(1) = clamp(a(1) - step(1), Box::dL_min(), Box::dL_max());
+      }
+      x.template segment<2>(Nlp::action_index(n)) = a;
+      s = target;
+    }
+    return x;
+  }
+
   // The restart guess: a_0 = the largest-margin first action, s_1 = P(s_0, a_0) (clamped to
   // the box), the later states on the line from s_1 to the goal, the heuristic's actions.
   typename Nlp::Vec restart_guess(const Vec2& s0, const Vec2& goal, const Vec2& a0) const {
@@ -785,7 +830,7 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
     }
     start.x = Nlp::to_scaled(x);
   } else {
-    start.x = Nlp::to_scaled(initial_guess(s0, goal));
+    start.x = Nlp::to_scaled(cold_guess(s0, goal));
   }
   // Pre-check: some a_0 must reach M >= epsilon - precheck_slack. The start's own a_0 is
   // tried first: when it is a witness the grid search is not needed (most feasible tasks,
@@ -825,16 +870,20 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
   }
   Status st = Solver::solve(nlp_, first, start, workspace_, result_, clock);
   if (result_.evaluation_us > 0) evaluation_us_ = result_.evaluation_us;
-  // A cold solve declared infeasible by the SQP may have met a local least-violation point:
-  // one restart from a second guess that starts with the largest-margin first action.
+  // A cold solve declared infeasible by the SQP may have met a local least-violation point, and
+  // one at its iteration cap may be cycling: one restart from a second guess that starts with
+  // the largest-margin first action.
   bool late = false;
-  if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !have_a0) {
+  const bool retry = !warm && nlp_.margin_on &&
+                     ((st == Status::infeasible && settings_.restart_on_infeasible) ||
+                      (st == Status::iteration_limit && settings_.restart_on_iteration_limit));
+  if (retry && !have_a0) {
     Scalar best = Scalar(0);
     a0 = first_step_search(s0, best, deadline, late);
   }
   // The restart is an extra chance, not part of the verdict: no time for it leaves the
   // first solve's verdict.
-  if (st == Status::infeasible && !warm && nlp_.margin_on && settings_.restart_on_infeasible && !late) {
+  if (retry && !late) {
     SqpSettings<Scalar> again = settings_.sqp;
     again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
     // A restart that is elastic in each of its first 3 iterations with at least 80 % of the
@@ -863,7 +912,7 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
         st = Status::solved;
       } else {
         result_ = typename Solver::Result{};
-        result_.status = Status::infeasible;
+        result_.status = st;
         result_.x = first_x;
         result_.f = first_f;
         result_.max_violation = first_violation;
