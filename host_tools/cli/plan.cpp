@@ -1,7 +1,8 @@
 // plan: footstep plans for tasks y0,xd0,yg,xdg (CSV on stdin, optional header), one row each.
 //   plan [--horizon N] [--objective state|none] [--margin on|off] [--epsilon E]
 //        [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]
-//        [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE] [--si]
+//        [--time-budget-us B] [--goal-tolerance DY,DXD] [--newton-steps K] [--robot FILE] [--si]
+// --newton-steps: PlannerSettings::cold_start_newton_steps (0..8, default 0).
 // --time-budget-us: each solve stops with status time_limit once B us of wall time are spent
 // (solve_us shows the time each took); a0_safe says whether the first action of the plan, a
 // time_limit one included, is in the box with M(s0, a0) >= epsilon. The plans then depend on
@@ -37,6 +38,7 @@ int run(const host::Args& args, int horizon, unsigned threads, const Units& u) {
   if (hess != "exact" && hess != "bfgs") throw host::UsageError("--hessian must be 'exact' or 'bfgs'");
   s.sqp.hessian = hess == "exact" ? SqpHessian::exact : SqpHessian::bfgs;
   s.sqp.time_budget_us = static_cast<std::uint64_t>(args.integer("time-budget-us", 0, 0, 100000000L));
+  s.cold_start_newton_steps = static_cast<int>(args.integer("newton-steps", s.cold_start_newton_steps, 0, 8));
   const std::array<double, 2> goal_tolerance = args.goal_tolerance();
   s.goal_tolerance_y = Scalar(goal_tolerance[0]);
   s.goal_tolerance_xd = Scalar(goal_tolerance[1]);
@@ -59,7 +61,8 @@ int run(const host::Args& args, int horizon, unsigned threads, const Units& u) {
 const char* kUsage =
     "usage: plan [--horizon 1..6] [--objective state|none] [--margin on|off] [--epsilon E]\n"
     "            [--precision double|float] [--max-iter K] [--hessian exact|bfgs] [--threads T]\n"
-    "            [--time-budget-us B] [--goal-tolerance DY,DXD] [--robot FILE] [--si] < tasks.csv\n"
+    "            [--time-budget-us B] [--goal-tolerance DY,DXD] [--newton-steps K (0..8, 0)]\n"
+    "            [--robot FILE] [--si] < tasks.csv\n"
     "Reads CSV rows y0,xd0,yg,xdg (optional header) and writes one plan per row, in model units\n"
     "(lengths / L0, speeds / sqrt(g L0)), or with --si in m and m/s (angles in rad throughout;\n"
     "min_margin and --goal-tolerance stay in model units).\n"
@@ -69,7 +72,7 @@ const char* kUsage =
 int main(int argc, char** argv) {
   return host::run_tool("plan", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1, {"horizon", "objective", "margin", "epsilon", "precision", "max-iter", "hessian", "threads",
-                                    "time-budget-us", "goal-tolerance", "robot"},
+                                    "time-budget-us", "goal-tolerance", "newton-steps", "robot"},
                     {"si"});
     const robot::Description d = host::robot_option(args, models::FailureMarginModel::robot);
     Units u;

@@ -188,6 +188,18 @@ class Specific(unittest.TestCase):
         self.assertIn(cols["a0_safe"], ("0", "1"), r.stdout)
         r = run(["--time-budget-us", "-5"], stdin="1.05,0.3,1.08,0.6\n")
         self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+        # The Newton cold guess: the same task solved from another start, in fewer iterations.
+        task = "y0,xd0,yg,xdg\n1.05,0.3,1.08,0.6\n"
+        heuristic, newton = run([], stdin=task), run(["--newton-steps", "2"], stdin=task)
+        self.assertEqual((heuristic.returncode, newton.returncode), (EXIT_OK, EXIT_OK), heuristic.stderr + newton.stderr)
+        h = dict(zip(*[line.split(",") for line in heuristic.stdout.splitlines()[:2]]))
+        n = dict(zip(*[line.split(",") for line in newton.stdout.splitlines()[:2]]))
+        self.assertEqual((h["status"], n["status"]), ("solved", "solved"), heuristic.stdout + newton.stdout)
+        self.assertLess(int(n["iterations"]), int(h["iterations"]), heuristic.stdout + newton.stdout)
+        for bad in ("9", "-1", "two"):
+            r = run(["--newton-steps", bad], stdin=task)
+            self.assertEqual(r.returncode, EXIT_USAGE, r.stderr)
+            self.assertIn("newton-steps", r.stderr)
         self.check_robot_option([], "1.05,0.3,1.08,0.6\n", plans=True)
         # The paper's robot has L0 = 1 m and g = 1 m/s^2: its SI plan is its model-unit plan.
         task = "1.05,0.3,1.08,0.6\n"
