@@ -414,10 +414,13 @@ TEMPLATE_TEST_CASE("the Newton cold guess meets the learned dynamics closer than
   const int tasks = 120;
   for (int k = 0; k < tasks; ++k) {
     const V s0(S(Y(rng)), S(X(rng))), goal(S(Y(rng)), S(X(rng)));
-    // The guesses' states agree (the heuristic's line); only the actions move.
+    // The guesses' states agree (the heuristic's line); only the actions move. To rounding, not
+    // bit for bit: the two are compiled apart, and a target may contract them into FMAs differently.
     const auto xn = newton->cold_guess(s0, goal), xh = Planner::initial_guess(s0, goal);
-    for (int n = 1; n < 4; ++n)
-      CHECK(xn.template segment<2>(Planner::Nlp::state_index(n)) == xh.template segment<2>(Planner::Nlp::state_index(n)));
+    for (int n = 1; n < 4; ++n) {
+      const V d = xn.template segment<2>(Planner::Nlp::state_index(n)) - xh.template segment<2>(Planner::Nlp::state_index(n));
+      CHECK(d.cwiseAbs().maxCoeff() <= S(8) * std::numeric_limits<S>::epsilon());
+    }
     closer += residual(xn, s0, goal) < residual(xh, s0, goal);
     Plan<S, 4> a, b;
     if (newton->plan(s0, goal, a) == Status::solved && heuristic->plan(s0, goal, b) == Status::solved) {
