@@ -58,8 +58,8 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 //   HS46        BFGS only: singular Hessian at the solution, sublinear convergence, iteration cap
 //   HS56        exact only: the floored Hessian gives long steps along negative curvature; the
 //               SQP runs away and declares the problem infeasible
-//   HS106       badly scaled (constraints of order 1e6 against an absolute feasibility
-//               tolerance): iteration cap
+//   HS106       BFGS only: badly scaled (constraints of order 1e6), stalls at f = 8171 until the
+//               iteration cap; the exact mode converges linearly and is solved in 269 iterations
 //   HS116       BFGS only: iteration cap
 TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::bfgs, 1e-6);
@@ -72,8 +72,8 @@ TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::exact, 1e-6);
   CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
-  CHECK(hs::joined(t.misses) == "HS106 HS16 HS56");
-  CHECK(t.at_optimum == t.problems - 3);
+  CHECK(hs::joined(t.misses) == "HS16 HS56");
+  CHECK(t.at_optimum == t.problems - 2);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, float, both modes: >= 90 % at the optimum (1e-3)", "[sqp][hs][float]") {

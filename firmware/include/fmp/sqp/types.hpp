@@ -45,7 +45,9 @@ enum class SqpHessian : std::uint8_t { bfgs = 0, exact = 1 };
 template <typename Scalar>
 struct SqpSettings {
   static Scalar eps() { return std::numeric_limits<Scalar>::epsilon(); }
-  int max_iter = 200;  // SQP iterations (QP solves + line search)
+  // SQP iterations (QP solves + line search). A general-purpose cap: HS106 with the exact
+  // Hessian converges linearly and needs 269. Real-time callers set their own (the planner: 100).
+  int max_iter = 500;
   SqpHessian hessian = SqpHessian::bfgs;
   // Stationarity and complementarity, relative to max(1, |multipliers|_inf).
   // double: ~1.5e-8, float: ~3.5e-4.
