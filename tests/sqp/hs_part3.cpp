@@ -3,4 +3,10 @@
 
 namespace hs {
 Tally run_part3(bool single, fmp::SqpHessian mode, double tol) { return run_part<3>(single, mode, tol); }
+Outcome run_hs106_bfgs(bool box_scaling) {
+  static_assert(part_of(HS106::n, HS106::me, HS106::mi) == 3, "HS106's shape is compiled in another part");
+  fmp::SqpSettings<double> set;
+  set.bfgs_box_scaling = box_scaling;
+  return run_one<double, HS106>(ShapeOf<double, HS106>::of<HS106>(), fmp::SqpHessian::bfgs, 1e-6, &set);
+}
 }  // namespace hs

@@ -32,12 +32,13 @@ struct Outcome {
   int iterations = 0;
 };
 
+// From the standard start with `base` settings (the defaults when null) in `mode`.
 template <typename S, class Def, class P>
-Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol) {
+Outcome run_one(const P& prob, fmp::SqpHessian mode, double tol, const fmp::SqpSettings<S>* base = nullptr) {
   using Solver = fmp::SqpSolver<P>;
   static typename Solver::Workspace ws;
   typename Solver::Result r;
-  fmp::SqpSettings<S> set;
+  fmp::SqpSettings<S> set = base ? *base : fmp::SqpSettings<S>{};
   set.hessian = mode;
   Outcome o;
   o.status = Solver::solve(prob, set, hs::Nlp<S, Def>::x0(), ws, r);
@@ -181,6 +182,9 @@ Tally run_part0(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part1(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part2(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part3(bool single, fmp::SqpHessian mode, double tol);
+// HS106 in double, BFGS, default settings but SqpSettings::bfgs_box_scaling (hs_part3.cpp, where
+// its shape's solver is compiled).
+Outcome run_hs106_bfgs(bool box_scaling);
 // HS38, HS71, HS100, HS118: one problem of each shape (hs_shapes.cpp).
 Tally run_shapes(bool single, fmp::SqpHessian mode, double tol);
 

@@ -58,15 +58,24 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 //   HS46        BFGS only: singular Hessian at the solution, sublinear convergence, iteration cap
 //   HS56        exact only: the floored Hessian gives long steps along negative curvature; the
 //               SQP runs away and declares the problem infeasible
-//   HS106       BFGS only: badly scaled (constraints of order 1e6), stalls at f = 8171 until the
-//               iteration cap; the exact mode converges linearly and is solved in 269 iterations
-//   HS116       BFGS only: iteration cap
+//   HS116       BFGS only: badly scaled (boxes from 0.1 to 1000, constraints mixing 1e-3 and 1e3
+//               terms): iteration cap at f = 97.58796
+// HS106's variables have boxes 990 to 9900 wide: a BFGS model that starts as a multiple of the
+// identity stalls at f = 8171 until the cap; started in units of the boxes, it is solved.
+TEST_CASE("SQP BFGS in the units of the variables' boxes solves HS106, the identity does not", "[sqp][hs]") {
+  const hs::Outcome scaled = hs::run_hs106_bfgs(true), unscaled = hs::run_hs106_bfgs(false);
+  CHECK(scaled.at_optimum);
+  CHECK(scaled.second_order);
+  CHECK(unscaled.status == fmp::Status::iteration_limit);
+  CHECK(unscaled.f > hs::HS106::fstar + 100);
+}
+
 TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::bfgs, 1e-6);
   CHECK(t.problems == int(std::tuple_size<hs::AllProblems>::value));  // the parts cover the set
   CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
-  CHECK(hs::joined(t.misses) == "HS106 HS116 HS16 HS46");
-  CHECK(t.at_optimum == t.problems - 4);
+  CHECK(hs::joined(t.misses) == "HS116 HS16 HS46");
+  CHECK(t.at_optimum == t.problems - 3);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {

@@ -3,7 +3,8 @@
 //    xl <= x + d <= xu, solved by fmp::QpSolver (Goldfarb-Idnani), warm started from the
 //    previous active set.
 //  - B: damped BFGS (Powell, theta = 0.2 rule) on the Lagrangian gradient, always positive
-//    definite; the first update is scaled (Shanno-Phua y'y / s'y).
+//    definite; the first update is scaled (Shanno-Phua y'y / s'y), in units of the
+//    variables' boxes relative to the narrowest (SqpSettings::bfgs_box_scaling).
 //  - Globalisation: l1 exact penalty phi = f + nu (|c_E|_1 + |min(0, c_I)|_1), Armijo
 //    backtracking on its directional derivative; nu >= 1.5 |lambda|_inf, never decreased.
 //  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
@@ -242,7 +243,8 @@ class SqpSolver {
       w.z = start.z;
     }
     bool scale_first = true;
-    w.B.setIdentity();
+    const bool box_units = !exact && set.bfgs_box_scaling;
+    w.B = bfgs_initial(w, box_units, Scalar(1));
     if (start.has_hessian) {
       if (!start.B.allFinite()) return res.status = Status::bad_input;
       w.B = start.B;
@@ -473,7 +475,7 @@ class SqpSolver {
           const bool stuck = elastic && violation_inf(w, w.ev) > set.tol_feas;
           return finish(w, res, stuck ? Status::infeasible : Status::numerical_failure, it + 1, elastic_its);
         }
-        w.B.setIdentity();
+        w.B = exact ? Hess::Identity() : bfgs_initial(w, box_units, Scalar(1));
         scale_first = true;
         identity_step = exact;
         continue;
@@ -492,7 +494,7 @@ class SqpSolver {
       w.ev = w.trial;
       ev_full = exact ? !values_only || trial_full : true;
       if (exact && trial_full) hessian_ready = true;
-      if (!exact) bfgs_update(w, scale_first);
+      if (!exact) bfgs_update(w, scale_first, box_units);
     }
   }
 
@@ -655,13 +657,28 @@ class SqpSolver {
     for (int i = NX; i < Workspace::NXE; ++i) s += std::max(Scalar(0), r.x(i));
     return s;
   }
-  static void bfgs_update(Workspace& w, bool& scale_first) {
+  // Each variable's unit for the BFGS model (SqpSettings::bfgs_box_scaling): max(1, its box's
+  // width) relative to the smallest of them, so that boxes all alike keep the identity; all 1
+  // when off. Recomputed from the bounds rather than kept, to keep the workspace small.
+  static Vec bfgs_units(const Workspace& w, bool box_units) {
+    Vec u = Vec::Ones();
+    if (!box_units) return u;
+    for (int i = 0; i < NX; ++i)
+      if (std::isfinite(w.xu(i) - w.xl(i))) u(i) = std::max(Scalar(1), w.xu(i) - w.xl(i));
+    return u / u.minCoeff();
+  }
+  // gamma times the identity in the variables' units: diag(gamma / u_i^2).
+  static Hess bfgs_initial(const Workspace& w, bool box_units, Scalar gamma) {
+    return (gamma * bfgs_units(w, box_units).cwiseAbs2().cwiseInverse()).asDiagonal();
+  }
+  static void bfgs_update(Workspace& w, bool& scale_first, bool box_units) {
     const Scalar ss = w.s.squaredNorm();
     if (!(ss > Scalar(0))) return;
     Scalar sy = w.s.dot(w.y);
     if (scale_first && sy > Scalar(0)) {
-      const Scalar gamma = w.y.squaredNorm() / sy;
-      if (std::isfinite(gamma) && gamma > Scalar(0)) w.B = Eigen::Matrix<Scalar, NX, NX>::Identity() * gamma;
+      // Shanno-Phua y'y / s'y, in the variables' units.
+      const Scalar gamma = w.y.cwiseProduct(bfgs_units(w, box_units)).squaredNorm() / sy;
+      if (std::isfinite(gamma) && gamma > Scalar(0)) w.B = bfgs_initial(w, box_units, gamma);
     }
     scale_first = false;
     w.Bs = w.B * w.s;
