@@ -89,8 +89,8 @@ struct SqpSettings {
   // start on a bound along which the objective is flat is otherwise never moved off it, even
   // where that bound is a saddle. 0: the start is only projected onto the bounds.
   Scalar bound_push = Scalar(0.01);
-  // BFGS: the initial and reset model is diag(gamma / s_i^2), s_i = max(1, xu_i - xl_i) for a
-  // variable with both bounds finite (1 otherwise), divided by the smallest s_j: a variable
+  // BFGS: the initial and reset model is diag(gamma / u_i^2), u_i = max(1, xu_i - xl_i) for a
+  // variable with both bounds finite (1 otherwise), divided by the smallest u_j: a variable
   // with a wide box is measured in units of its box, and a problem whose boxes are all alike
   // keeps gamma times the identity. Boxes narrower than 1 count as 1 (raising their curvature
   // instead cost HS116 its first QP in float). Off: gamma times the identity.
