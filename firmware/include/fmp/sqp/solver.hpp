@@ -667,9 +667,10 @@ class SqpSolver {
       if (std::isfinite(w.xu(i) - w.xl(i))) u(i) = std::max(Scalar(1), w.xu(i) - w.xl(i));
     return u / u.minCoeff();
   }
-  // gamma times the identity in the variables' units: diag(gamma / u_i^2).
+  // gamma times the identity in the units u: diag(gamma / u_i^2).
+  static Hess bfgs_initial(const Vec& u, Scalar gamma) { return (gamma * u.cwiseAbs2().cwiseInverse()).asDiagonal(); }
   static Hess bfgs_initial(const Workspace& w, bool box_units, Scalar gamma) {
-    return (gamma * bfgs_units(w, box_units).cwiseAbs2().cwiseInverse()).asDiagonal();
+    return bfgs_initial(bfgs_units(w, box_units), gamma);
   }
   static void bfgs_update(Workspace& w, bool& scale_first, bool box_units) {
     const Scalar ss = w.s.squaredNorm();
@@ -677,8 +678,9 @@ class SqpSolver {
     Scalar sy = w.s.dot(w.y);
     if (scale_first && sy > Scalar(0)) {
       // Shanno-Phua y'y / s'y, in the variables' units.
-      const Scalar gamma = w.y.cwiseProduct(bfgs_units(w, box_units)).squaredNorm() / sy;
-      if (std::isfinite(gamma) && gamma > Scalar(0)) w.B = bfgs_initial(w, box_units, gamma);
+      const Vec u = bfgs_units(w, box_units);
+      const Scalar gamma = w.y.cwiseProduct(u).squaredNorm() / sy;
+      if (std::isfinite(gamma) && gamma > Scalar(0)) w.B = bfgs_initial(u, gamma);
     }
     scale_first = false;
     w.Bs = w.B * w.s;
