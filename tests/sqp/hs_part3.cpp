@@ -9,4 +9,10 @@ Outcome run_hs106_bfgs(bool box_scaling) {
   set.bfgs_box_scaling = box_scaling;
   return run_one<double, HS106>(ShapeOf<double, HS106>::of<HS106>(), fmp::SqpHessian::bfgs, 1e-6, &set);
 }
+Outcome run_hs56_exact(double step_limit) {
+  static_assert(part_of(HS56::n, HS56::me, HS56::mi) == 3, "HS56's shape is compiled in another part");
+  fmp::SqpSettings<double> set;
+  set.exact_step_limit = step_limit;
+  return run_one<double, HS56>(ShapeOf<double, HS56>::of<HS56>(), fmp::SqpHessian::exact, 1e-6, &set);
+}
 }  // namespace hs

@@ -185,6 +185,8 @@ Tally run_part3(bool single, fmp::SqpHessian mode, double tol);
 // HS106 in double, BFGS, default settings but SqpSettings::bfgs_box_scaling (hs_part3.cpp, where
 // its shape's solver is compiled).
 Outcome run_hs106_bfgs(bool box_scaling);
+// HS56 in double, exact Hessian, default settings but SqpSettings::exact_step_limit (hs_part3.cpp).
+Outcome run_hs56_exact(double step_limit);
 // HS38, HS71, HS100, HS118: one problem of each shape (hs_shapes.cpp).
 Tally run_shapes(bool single, fmp::SqpHessian mode, double tol);
 

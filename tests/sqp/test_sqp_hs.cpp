@@ -56,8 +56,6 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 //   HS16        another local minimum from the standard start (a verified second-order point;
 //               Ipopt's interior path reaches the global one)
 //   HS46        BFGS only: singular Hessian at the solution, sublinear convergence, iteration cap
-//   HS56        exact only: the floored Hessian gives long steps along negative curvature; the
-//               SQP runs away and declares the problem infeasible
 //   HS116       BFGS only: badly scaled (boxes from 0.1 to 1000, constraints mixing 1e-3 and 1e3
 //               terms): iteration cap at f = 97.58796
 // HS106's variables have boxes 990 to 9900 wide: a BFGS model that starts as a multiple of the
@@ -68,6 +66,19 @@ TEST_CASE("SQP BFGS in the units of the variables' boxes solves HS106, the ident
   CHECK(scaled.second_order);
   CHECK(unscaled.status == fmp::Status::iteration_limit);
   CHECK(unscaled.f > hs::HS106::fstar + 100);
+}
+
+// HS56's objective is the cubic -x1 x2 x3. The floored exact Hessian is flat along its negative
+// curvature, and the first QP step (length 11) runs away: the l1 merit with penalty 1 is
+// unbounded below along it, and the next step is 2.8e8 long. Limited to 1 + |x|_inf, the first
+// trial stays where the model means something.
+TEST_CASE("SQP exact-Hessian step limit solves HS56, the unlimited step runs away", "[sqp][hs]") {
+  const hs::Outcome limited = hs::run_hs56_exact(1.0), unlimited = hs::run_hs56_exact(0.0);
+  CHECK(limited.at_optimum);
+  CHECK(limited.second_order);
+  CHECK(!unlimited.at_optimum);
+  CHECK(unlimited.status == fmp::Status::infeasible);
+  CHECK(std::abs(unlimited.f) > 1e6);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed misses", "[sqp][hs]") {
@@ -81,8 +92,8 @@ TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::exact, 1e-6);
   CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
-  CHECK(hs::joined(t.misses) == "HS16 HS56");
-  CHECK(t.at_optimum == t.problems - 2);
+  CHECK(hs::joined(t.misses) == "HS16");
+  CHECK(t.at_optimum == t.problems - 1);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, float, both modes: >= 90 % at the optimum (1e-3)", "[sqp][hs][float]") {

@@ -7,6 +7,7 @@
 //    variables' boxes relative to the narrowest (SqpSettings::bfgs_box_scaling).
 //  - Globalisation: l1 exact penalty phi = f + nu (|c_E|_1 + |min(0, c_I)|_1), Armijo
 //    backtracking on its directional derivative; nu >= 1.5 |lambda|_inf, never decreased.
+//    With the exact Hessian the first trial is at most SqpSettings::exact_step_limit long.
 //  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
 //    (one slack t >= 0 per row, |c_E + J_E d| <= t_E and c_I + J_I d + t_I >= 0, weight nu)
 //    is solved instead. Its step is taken when it removes a tenth of the best linearised
@@ -422,6 +423,10 @@ class SqpSolver {
         }
       }
       Scalar alpha = Scalar(1);
+      if (exact && set.exact_step_limit > Scalar(0)) {
+        const Scalar limit = set.exact_step_limit * (Scalar(1) + w.x.template lpNorm<Eigen::Infinity>());
+        if (dn > limit) alpha = limit / dn;
+      }
       bool accepted = false;
       // Speculative full step (exact Hessian, fused problem): the trial at alpha = 1 is
       // evaluated with its derivatives and, for the multipliers just taken from the QP, the

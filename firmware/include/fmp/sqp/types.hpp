@@ -95,6 +95,13 @@ struct SqpSettings {
   // keeps gamma times the identity. Boxes narrower than 1 count as 1 (raising their curvature
   // instead cost HS116 its first QP in float). Off: gamma times the identity.
   bool bfgs_box_scaling = true;
+  // Exact Hessian: the line search's first trial moves no variable by more than
+  // exact_step_limit (1 + |x|_inf), like SNOPT's major step limit. hessian() floors negative
+  // curvature, so along such a direction the QP model is nearly flat and its step length says
+  // nothing about the function: HS56 runs away on its first step without the limit. BFGS
+  // curvature is measured, and it needs its long steps (a limit cost HS64 its optimum), so it
+  // is not limited. 0: no limit.
+  Scalar exact_step_limit = Scalar(1);
   QpSettings<Scalar> qp{};           // settings of the QP subproblems
 };
 
@@ -111,6 +118,7 @@ Status validate(const SqpSettings<Scalar>& s) {
     return Status::bad_settings;
   if (!(s.armijo > Scalar(0) && s.armijo < Scalar(0.5))) return Status::bad_settings;
   if (!(s.bound_push >= Scalar(0) && s.bound_push < Scalar(0.5))) return Status::bad_settings;
+  if (!(s.exact_step_limit >= Scalar(0))) return Status::bad_settings;  // NaN too
   return validate(s.qp);
 }
 
