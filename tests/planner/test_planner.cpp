@@ -390,7 +390,7 @@ TEMPLATE_TEST_CASE("the Newton cold guess meets the learned dynamics closer than
   // Sum over the hops of |P(s_n, a_n) - s_{n+1}|, s_n the guess's states (s_4 the goal).
   auto residual = [&](const typename Planner::Nlp::Vec& x, const V& s0, const V& goal) {
     S sum = S(0);
-    V s = s0;
+    V state = s0;
     for (int n = 0; n < 4; ++n) {
       const V next = n + 1 < 4 ? V(x.template segment<2>(Planner::Nlp::state_index(n + 1))) : goal;
       const S alpha = x(Planner::Nlp::action_index(n)), dL = x(Planner::Nlp::action_index(n) + 1);
@@ -400,10 +400,10 @@ TEMPLATE_TEST_CASE("the Newton cold guess meets the learned dynamics closer than
       CHECK(dL <= Box::dL_max());
       typename Mlp<S, models::ReturnMapModel>::Input in;
       typename Mlp<S, models::ReturnMapModel>::Output p;
-      in << s(0), s(1), alpha, dL;
+      in << state(0), state(1), alpha, dL;
       REQUIRE(P.evaluate(in, p) == Status::solved);
       sum += std::abs(p(1) - next(0)) + std::abs(p(2) - next(1));
-      s = next;
+      state = next;
     }
     return sum;
   };

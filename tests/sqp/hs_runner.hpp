@@ -187,6 +187,10 @@ Tally run_part3(bool single, fmp::SqpHessian mode, double tol);
 Outcome run_hs106_bfgs(bool box_scaling);
 // HS56 in double, exact Hessian, default settings but SqpSettings::exact_step_limit (hs_part3.cpp).
 Outcome run_hs56_exact(double step_limit);
+// HS46 in double, BFGS, default settings but SqpSettings::penalty (hs_part3.cpp).
+Outcome run_hs46_bfgs(fmp::SqpPenalty penalty);
+// HS116 in double, default settings but the Hessian mode and SqpSettings::penalty (hs_part1.cpp).
+Outcome run_hs116(fmp::SqpHessian mode, fmp::SqpPenalty penalty);
 // HS38, HS71, HS100, HS118: one problem of each shape (hs_shapes.cpp).
 Tally run_shapes(bool single, fmp::SqpHessian mode, double tol);
 

@@ -268,6 +268,7 @@ TEST_CASE("SQP bad settings, bad input, numerical failure", "[sqp][api]") {
   s.abandon_violation = nan; bad(s); s = {};
   s.exact_step_limit = -1; bad(s); s = {};
   s.exact_step_limit = nan; bad(s); s = {};
+  s.penalty = static_cast<fmp::SqpPenalty>(9); bad(s); s = {};
   // The exact Hessian is asked of a problem that has none.
   s.hessian = fmp::SqpHessian::exact;
   {

@@ -55,9 +55,30 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 // and so does a fixed one until it is taken off the list.
 //   HS16        another local minimum from the standard start (a verified second-order point;
 //               Ipopt's interior path reaches the global one)
-//   HS46        BFGS only: singular Hessian at the solution, sublinear convergence, iteration cap
-//   HS116       BFGS only: badly scaled (boxes from 0.1 to 1000, constraints mixing 1e-3 and 1e3
-//               terms): iteration cap at f = 97.58796
+//   HS116       exact only: another local minimum, f = 97.59103 in 8 iterations (a verified
+//               second-order point); with one merit weight the exact mode reaches f* instead
+// With one merit weight for every row, a row whose multiplier is small is priced at the
+// largest: HS116's BFGS steps (0.1 long) bend such a row by 2e-3, priced at 2e4, and are cut to
+// 1e-4 of their length until the cap; HS46's multipliers fall to 1e-9 while the weight stays 1,
+// and its steps are cut the same way. Per-row weights by Powell's rule solve both. They also
+// take HS116's exact mode to another local minimum, which one weight does not.
+TEST_CASE("SQP per-row merit weights solve HS46 and HS116 with BFGS, one weight creeps to the cap", "[sqp][hs]") {
+  using fmp::SqpHessian;
+  using fmp::SqpPenalty;
+  for (const hs::Outcome& o : {hs::run_hs46_bfgs(SqpPenalty::per_row), hs::run_hs116(SqpHessian::bfgs, SqpPenalty::per_row)}) {
+    CHECK(o.at_optimum);
+    CHECK(o.second_order);
+  }
+  for (const hs::Outcome& o : {hs::run_hs46_bfgs(SqpPenalty::monotone), hs::run_hs116(SqpHessian::bfgs, SqpPenalty::monotone)})
+    CHECK(o.status == fmp::Status::iteration_limit);
+  const hs::Outcome exact_rows = hs::run_hs116(SqpHessian::exact, SqpPenalty::per_row);
+  const hs::Outcome exact_one = hs::run_hs116(SqpHessian::exact, SqpPenalty::monotone);
+  CHECK(exact_one.at_optimum);
+  CHECK(exact_rows.status == fmp::Status::solved);
+  CHECK(exact_rows.second_order);
+  CHECK(exact_rows.f > hs::HS116::fstar + 1e-3);
+}
+
 // HS106's variables have boxes 990 to 9900 wide: a BFGS model that starts as a multiple of the
 // identity stalls at f = 8171 until the cap; started in units of the boxes, it is solved.
 TEST_CASE("SQP BFGS in the units of the variables' boxes solves HS106, the identity does not", "[sqp][hs]") {
@@ -85,15 +106,15 @@ TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed
   const Tally t = run_all(false, fmp::SqpHessian::bfgs, 1e-6);
   CHECK(t.problems == int(std::tuple_size<hs::AllProblems>::value));  // the parts cover the set
   CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
-  CHECK(hs::joined(t.misses) == "HS116 HS16 HS46");
-  CHECK(t.at_optimum == t.problems - 3);
+  CHECK(hs::joined(t.misses) == "HS16");
+  CHECK(t.at_optimum == t.problems - 1);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::exact, 1e-6);
   CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
-  CHECK(hs::joined(t.misses) == "HS16");
-  CHECK(t.at_optimum == t.problems - 1);
+  CHECK(hs::joined(t.misses) == "HS116 HS16");
+  CHECK(t.at_optimum == t.problems - 2);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, float, both modes: >= 90 % at the optimum (1e-3)", "[sqp][hs][float]") {

@@ -142,6 +142,9 @@ struct PlannerSettings {
     s.tol_infeasible = Scalar(1e-3);  // infeasibility verdicts sooner (SQP defaults: 1e-6, 6)
     s.stall_iters = 4;
     s.bound_push = Scalar(0);  // the cold guess is already a heuristic inside the box
+    // One merit weight: per-row weights (the SQP default) solve 5 more of the 4000 margin-cell
+    // tasks of Table I in 0.9-4.3 % fewer iterations, but lose one valid plan (N4, state).
+    s.penalty = SqpPenalty::monotone;
     // Float: the networks' rounding noise keeps the scaled stationarity near sqrt(eps).
     if (sizeof(Scalar) < sizeof(double)) {
       s.tol_opt = Scalar(1e-3);

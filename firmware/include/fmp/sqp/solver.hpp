@@ -5,8 +5,11 @@
 //  - B: damped BFGS (Powell, theta = 0.2 rule) on the Lagrangian gradient, always positive
 //    definite; the first update is scaled (Shanno-Phua y'y / s'y), in units of the
 //    variables' boxes relative to the narrowest (SqpSettings::bfgs_box_scaling).
-//  - Globalisation: l1 exact penalty phi = f + nu (|c_E|_1 + |min(0, c_I)|_1), Armijo
-//    backtracking on its directional derivative; nu >= 1.5 |lambda|_inf, never decreased.
+//  - Globalisation: l1 exact penalty phi = f + sum_i mu_i |c_i|^- (|c_E,i|, max(0, -c_I,i)),
+//    Armijo backtracking on its directional derivative. SqpSettings::penalty: one weight
+//    mu_i = nu >= 1.5 |lambda|_inf, never decreased, or a weight per row by Powell's rule
+//    mu_i = max(need_i, (mu_i + need_i) / 2), need_i = 1.5 |lambda_i| (as SLSQP). Elastic steps
+//    are judged with the one weight nu of the elastic QP.
 //    With the exact Hessian the first trial is at most SqpSettings::exact_step_limit long.
 //  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
 //    (one slack t >= 0 per row, |c_E + J_E d| <= t_E and c_I + J_I d + t_I >= 0, weight nu)
@@ -210,6 +213,7 @@ class SqpSolver {
   using MultE = Eigen::Matrix<Scalar, NE, 1>;
   using MultI = Eigen::Matrix<Scalar, NI, 1>;
   using Hess = Eigen::Matrix<Scalar, NX, NX>;
+  using RowWeights = Eigen::Matrix<Scalar, NE + NI, 1>;  // merit weights, equalities first
 
   template <class Clock = NullClock>
   static Status solve(const Problem& prob, const Settings& set, const Start& start, Workspace& w,
@@ -272,6 +276,10 @@ class SqpSolver {
     bool have_reading = set.time_budget_us > 0;  // `reading` is the time now
     Scalar nu = set.penalty_init;
     if (start.has_multipliers) nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w)), set.penalty_max);
+    // Per-row weights (SqpPenalty::per_row) for the merit of regular steps; on the stack, not in
+    // the workspace, since they only live for one solve.
+    const bool per_row = set.penalty == SqpPenalty::per_row;
+    RowWeights mu = RowWeights::Constant(nu);
     w.qp_result.active.clear();
     w.eqp_result.active.clear();
     w.fqp_result.active.clear();
@@ -287,7 +295,7 @@ class SqpSolver {
     for (int it = 0;; ++it) {
       res.iterations = it;
       res.elastic_iterations = elastic_its;
-      res.penalty = nu;
+      res.penalty = per_row ? std::max(nu, mu.size() > 0 ? mu.maxCoeff() : nu) : nu;
       // The budget, before any work of this iteration: stop when it is spent, and do not start
       // an evaluation of the derivatives (the largest unit of work, lost if the deadline cuts
       // it) that the last one's duration says would overrun it.
@@ -357,6 +365,7 @@ class SqpSolver {
         w.lI = (-w.qp_result.y_in.template segment<NI>(NE)).cwiseMax(Scalar(0));
         w.z = -w.qp_result.y_bound.template head<NX>();
         nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w) + set.tol_opt), set.penalty_max);
+        if (per_row) powell_weights(w, set, mu);
       } else {
         // Elastic mode. First: can the linearised violation be reduced at all?
         elastic = true;
@@ -411,8 +420,10 @@ class SqpSolver {
       // ---- line search on the l1 merit ----
       const Scalar wf = feasibility_only ? Scalar(0) : Scalar(1);  // weight of f in the merit
       const Scalar wv = feasibility_only ? Scalar(1) : nu;
-      const Scalar phi0 = wf * w.ev.f + wv * viol;
-      Scalar D = wf * w.ev.grad.dot(w.d) - wv * (viol - lin_viol);
+      const bool row_merit = per_row && !elastic;  // a regular step meets its linearisation: lin_viol = 0
+      const Scalar phi0 = row_merit ? w.ev.f + weighted_violation(w.ev, mu) : wf * w.ev.f + wv * viol;
+      Scalar D = row_merit ? w.ev.grad.dot(w.d) - weighted_violation(w.ev, mu)
+                           : wf * w.ev.grad.dot(w.d) - wv * (viol - lin_viol);
       if (!feasibility_only) D = std::min(D, -Scalar(0.5) * w.d.dot(w.B * w.d));
       const Scalar dn = w.d.template lpNorm<Eigen::Infinity>();
       if (dn <= Scalar(10) * eps() * (Scalar(1) + w.x.template lpNorm<Eigen::Infinity>())) {
@@ -460,7 +471,8 @@ class SqpSolver {
           return finish(w, res, Status::time_limit, it, elastic_its);
         }
         if (evaluated) {
-          const Scalar phi = wf * w.trial.f + wv * violation_l1(w.trial);
+          const Scalar phi = row_merit ? w.trial.f + weighted_violation(w.trial, mu)
+                                       : wf * w.trial.f + wv * violation_l1(w.trial);
           if (phi <= phi0 + set.armijo * alpha * D) {
             accepted = true;
             last_full_step = bt == 0;
@@ -579,6 +591,22 @@ class SqpSolver {
     for (int i = 0; i < NE; ++i) v += std::abs(e.cE(i));
     for (int i = 0; i < NI; ++i) v += std::max(Scalar(0), -e.cI(i));
     return v;
+  }
+  // sum_i mu_i |c_i|^-: the l1 violation with a weight per row (equalities first).
+  static Scalar weighted_violation(const Eval& e, const RowWeights& mu) {
+    Scalar v = Scalar(0);
+    for (int i = 0; i < NE; ++i) v += mu(i) * std::abs(e.cE(i));
+    for (int i = 0; i < NI; ++i) v += mu(NE + i) * std::max(Scalar(0), -e.cI(i));
+    return v;
+  }
+  // Powell's rule: each row's weight follows 1.5 times its multiplier (+ tol_opt) up at once and
+  // down by halves, so that a row whose multiplier is small stops being priced at the largest.
+  static void powell_weights(const Workspace& w, const Settings& set, RowWeights& mu) {
+    for (int i = 0; i < NE + NI; ++i) {
+      const Scalar lambda = i < NE ? w.lE(i) : w.lI(i - NE);
+      const Scalar need = Scalar(1.5) * std::abs(lambda) + set.tol_opt;
+      mu(i) = std::min(std::max(need, Scalar(0.5) * (mu(i) + need)), set.penalty_max);
+    }
   }
   static Scalar violation_inf(const Workspace& w, const Eval& e) {
     Scalar v = Scalar(0);
