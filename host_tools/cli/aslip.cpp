@@ -30,24 +30,12 @@ const char* kUsage =
     "Values are in the model's units (lengths / L0, speeds / sqrt(g L0), times / sqrt(L0 / g),\n"
     "forces / (m g)); with --si they are read and written in SI (m, m/s, s, N; angles in rad).\n";
 
-// Model units <-> SI for one robot (identity without --si).
-struct Units {
-  double length = 1, speed = 1, time = 1, force = 1;
-  Units(const robot::Description& d, bool si) {
-    if (!si) return;
-    length = d.length_scale();
-    speed = d.speed_scale();
-    time = d.time_scale();
-    force = d.mass * d.gravity;
-  }
-};
-
 int cmd_step(int argc, char** argv) {
   host::Args args(argc, argv, 2, {"threads", "robot"}, {"si"});
   const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
   const robot::Description description = host::robot_option(args);
   const robot::Model robot = robot::nondimensional(description);
-  const Units u(description, args.has("si"));
+  const robot::SiScales u = robot::SiScales::of(description, args.has("si"));
   std::atomic<long> outside{0};
   const int rc = host::run_csv_filter(
       std::cin, std::cout, std::cerr, "aslip step", {"y", "xd", "alpha", "dL"},
@@ -102,7 +90,7 @@ void write_plot(const std::string& csv, const std::string& png, bool si) {
 int cmd_trajectory(int argc, char** argv) {
   host::Args args(argc, argv, 2, {"y", "xd", "alpha", "dL", "hops", "dt", "out", "plot", "robot"}, {"si"});
   const robot::Description description = host::robot_option(args);
-  const Units u(description, args.has("si"));
+  const robot::SiScales u = robot::SiScales::of(description, args.has("si"));
   double y = args.required_number("y") / u.length, xd = args.required_number("xd") / u.speed;
   const double alpha = args.required_number("alpha"), dL = args.required_number("dL") / u.length;
   const long hops = args.integer("hops", 1, 1, 1000);

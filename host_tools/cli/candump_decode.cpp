@@ -27,11 +27,8 @@ int main(int argc, char** argv) {
   return fmp::host::run_tool("candump_decode", kUsage, argc, argv, [&] {
     fmp::host::Args args(argc, argv, 1, {"json", "min-ok", "robot"}, {"print", "si"}, 1);
     if (args.has("robot") && !args.has("si")) throw fmp::host::UsageError("--robot is for --si (the scales of SI units)");
-    fmp::hil::PrintUnits units;
-    if (args.has("si")) {
-      const fmp::robot::Description d = fmp::host::robot_option(args);
-      units = fmp::hil::PrintUnits{d.length_scale(), d.speed_scale(), true};
-    }
+    fmp::robot::SiScales units;
+    if (args.has("si")) units = fmp::robot::SiScales::of(fmp::host::robot_option(args), true);
     if (args.positional().size() != 1) throw fmp::host::UsageError("the log file is missing");
     const auto min_ok = static_cast<std::uint64_t>(args.integer("min-ok", 1, 0, 1000000000L));
     const std::string& log = args.positional()[0];

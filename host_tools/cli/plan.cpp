@@ -19,13 +19,8 @@
 
 using namespace fmp;
 
-// Model units <-> SI (lengths over L0, speeds over sqrt(g L0)); identity without --si.
-struct Units {
-  double length = 1, speed = 1;
-};
-
 template <typename Scalar>
-int run(const host::Args& args, int horizon, unsigned threads, const Units& u) {
+int run(const host::Args& args, int horizon, unsigned threads, const robot::SiScales& u) {
   PlannerSettings<Scalar> s;
   const std::string obj = args.str("objective", "state"), margin = args.str("margin", "on");
   if (obj != "state" && obj != "none") throw host::UsageError("--objective must be 'state' or 'none'");
@@ -75,8 +70,7 @@ int main(int argc, char** argv) {
                                     "time-budget-us", "goal-tolerance", "newton-steps", "robot"},
                     {"si"});
     const robot::Description d = host::robot_option(args, models::FailureMarginModel::robot);
-    Units u;
-    if (args.has("si")) u = Units{d.length_scale(), d.speed_scale()};
+    const robot::SiScales u = robot::SiScales::of(d, args.has("si"));
     const int horizon = static_cast<int>(args.integer("horizon", 4, 1, host::kMaxHorizon));
     const unsigned threads = static_cast<unsigned>(args.integer("threads", 0, 0, 256));
     const std::string prec = args.str("precision", "double");

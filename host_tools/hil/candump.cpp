@@ -44,7 +44,7 @@ DecodeStatus dec(const Frame& f, Msg& m, std::uint8_t& c) {
 }
 }  // namespace
 
-bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print, const PrintUnits& u) {
+bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print, const robot::SiScales& u) {
   const char* lu = u.si ? " m" : "";
   const char* su = u.si ? " m/s" : "";
   std::FILE* in = std::fopen(path.c_str(), "r");

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fmp/can/can.hpp"
+#include "robot/description.hpp"
 
 namespace fmp::hil {
 
@@ -33,15 +34,10 @@ struct CandumpSummary {
 
 // Parses one candump -L line into a frame; false if it is not one.
 bool parse_candump_line(const char* line, double& ts, can::Frame& f);
-// How printed signals are scaled: the bus carries model units (l0, sqrt(g l0)); a robot's
-// length and speed scales print them in m and m/s instead.
-struct PrintUnits {
-  double length = 1, speed = 1;
-  bool si = false;
-};
 // Decodes a whole log. `print` (optional) gets one decoded line per protocol frame.
+// The bus carries model units (l0, sqrt(g l0)); `units` with si prints them in m and m/s.
 bool decode_candump(const std::string& path, CandumpSummary& s, std::FILE* print = nullptr,
-                    const PrintUnits& units = {});
+                    const robot::SiScales& units = {});
 // Human summary and JSON.
 void print_candump_summary(const CandumpSummary& s, std::FILE* out);
 std::string candump_summary_json(const CandumpSummary& s);

@@ -102,6 +102,17 @@ bool valid_name(const std::string& n) {
 double Description::speed_scale() const { return std::sqrt(gravity * leg_rest_length); }
 double Description::time_scale() const { return std::sqrt(leg_rest_length / gravity); }
 
+SiScales SiScales::of(const Description& d, bool si) {
+  SiScales u;
+  if (!si) return u;
+  u.si = true;
+  u.length = d.length_scale();
+  u.speed = d.speed_scale();
+  u.time = d.time_scale();
+  u.force = d.mass * d.gravity;
+  return u;
+}
+
 Description parse(const std::string& text, const std::string& source) {
   json j;
   try {

@@ -49,6 +49,15 @@ struct Description {
   double time_scale() const;   // sqrt(L0 / g)
 };
 
+// Model units -> SI for one robot: a quantity in model units times its scale is in SI. The
+// identity unless `si` (the tools' --si, which read and write SI).
+struct SiScales {
+  bool si = false;
+  double length = 1, speed = 1, time = 1, force = 1;
+  // The scales of robot d when si, else the identity.
+  static SiScales of(const Description& d, bool si);
+};
+
 // The same robot in model units: what the simulator, the sampler and the planner use.
 struct Model {
   std::string name;        // the description's

@@ -126,6 +126,23 @@ TEST_CASE("robot: SI values are nondimensionalised by L0, sqrt(g L0) and sqrt(L0
   CHECK(robot::load(kPaperPath).hash != d.hash);
 }
 
+TEST_CASE("robot: the tools' SI scales are L0, sqrt(g L0), sqrt(L0 / g) and m g, or 1 without --si", "[robot]") {
+  const robot::Description d = robot::load(kSmallPath);  // 0.5 m leg, 2 kg, g = 9.81
+  const robot::SiScales si = robot::SiScales::of(d, true), model = robot::SiScales::of(d, false);
+  CHECK(si.si);
+  CHECK(si.length == 0.5);
+  CHECK(si.speed == Approx(std::sqrt(9.81 * 0.5)).epsilon(1e-15));
+  CHECK(si.time == Approx(std::sqrt(0.5 / 9.81)).epsilon(1e-15));
+  CHECK(si.force == Approx(2 * 9.81).epsilon(1e-15));
+  // A speed is a length per time: the scales agree with each other.
+  CHECK(si.speed * si.time == Approx(si.length).epsilon(1e-15));
+  CHECK(!model.si);
+  CHECK(model.length == 1);
+  CHECK(model.speed == 1);
+  CHECK(model.time == 1);
+  CHECK(model.force == 1);
+}
+
 TEST_CASE("robot: the hash ignores layout, key order and the comment, not values", "[robot]") {
   const std::string text = read(kPaperPath);
   const std::uint64_t h = robot::parse(text, "a").hash;
