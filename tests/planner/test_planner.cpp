@@ -137,6 +137,12 @@ TEST_CASE("bad input and bad settings give a status and defined outputs", "[plan
   s.restart_max_iter = 0;
   CHECK(planner->setup(s) == Status::bad_settings);
   s.restart_max_iter = 10;
+  s.restart_penalty = static_cast<SqpPenalty>(3);
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.restart_penalty = SqpPenalty::per_row;
+  s.sqp.penalty = static_cast<SqpPenalty>(3);
+  CHECK(planner->setup(s) == Status::bad_settings);
+  s.sqp.penalty = SqpPenalty::per_row;
   s.replan_max_iter = 0;
   CHECK(planner->setup(s) == Status::bad_settings);
   s.replan_max_iter = 20;
@@ -439,13 +445,14 @@ TEMPLATE_TEST_CASE("the Newton cold guess meets the learned dynamics closer than
 
 TEST_CASE("a cold solve that ends at its iteration cap is restarted, and the restart can solve it", "[planner]") {
   // Task 833 of `evaluate --seed 1` (N = 4, state objective): from the heuristic cold guess the
-  // SQP cycles to its 100-iteration cap; the restart from the largest-margin first action
-  // solves it.
+  // SQP with one merit weight cycles to its 100-iteration cap; the restart from the
+  // largest-margin first action solves it. (Per-row weights, the default, solve it at once.)
   const Eigen::Vector2d s0(0.99850030899323539, -0.94159521138820801), goal(0.91997685143211028, -0.35786127021992464);
   auto planner = std::make_unique<FootstepPlanner<double, 4>>();
   PlannerSettings<double> s;
   REQUIRE(s.restart_on_iteration_limit);  // the default
   s.cold_start_newton_steps = 0;
+  s.sqp.penalty = SqpPenalty::monotone;
   s.restart_on_iteration_limit = false;
   REQUIRE(planner->setup(s) == Status::solved);
   Plan<double, 4> p;

@@ -116,6 +116,11 @@ struct PlannerSettings {
   // Iteration cap of that restart (at most sqp.max_iter); one that does not solve keeps the
   // first verdict, so the restart only ever adds solved plans.
   int restart_max_iter = 50;
+  // The merit weights of that restart. The first solve uses sqp.penalty (per row by default);
+  // the restart, a second chance, takes another path with the other rule. On Table I's 1000
+  // tasks (seed 1) per-row weights in both solves gained 5 valid plans in the margin cells
+  // and lost one (N4, state), which one weight in the restart keeps; seeds 2 and 3: +1, +4.
+  SqpPenalty restart_penalty = SqpPenalty::monotone;
   // Iteration cap of a warm replan (at most sqp.max_iter); one that does not solve within it,
   // or is declared infeasible, is solved again from the cold guess.
   int replan_max_iter = 20;
@@ -142,9 +147,6 @@ struct PlannerSettings {
     s.tol_infeasible = Scalar(1e-3);  // infeasibility verdicts sooner (SQP defaults: 1e-6, 6)
     s.stall_iters = 4;
     s.bound_push = Scalar(0);  // the cold guess is already a heuristic inside the box
-    // One merit weight: per-row weights (the SQP default) solve 5 more of the 4000 margin-cell
-    // tasks of Table I in 0.9-4.3 % fewer iterations, but lose one valid plan (N4, state).
-    s.penalty = SqpPenalty::monotone;
     // Float: the networks' rounding noise keeps the scaled stationarity near sqrt(eps).
     if (sizeof(Scalar) < sizeof(double)) {
       s.tol_opt = Scalar(1e-3);
@@ -160,6 +162,7 @@ Status validate(const PlannerSettings<Scalar>& s) {
   if (s.objective != PlannerObjective::none && s.objective != PlannerObjective::state) return Status::bad_settings;
   if (!(s.precheck_slack == s.precheck_slack)) return Status::bad_settings;  // NaN
   if (s.restart_max_iter < 1 || s.replan_max_iter < 1) return Status::bad_settings;
+  if (s.restart_penalty != SqpPenalty::monotone && s.restart_penalty != SqpPenalty::per_row) return Status::bad_settings;
   if (s.cold_start_newton_steps < 0 || s.cold_start_newton_steps > 8) return Status::bad_settings;
   if (!(s.goal_tolerance_y >= Scalar(0) && s.goal_tolerance_y <= Scalar(1))) return Status::bad_settings;
   if (!(s.goal_tolerance_xd >= Scalar(0) && s.goal_tolerance_xd <= Scalar(1))) return Status::bad_settings;
@@ -889,6 +892,7 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
   if (retry && !late) {
     SqpSettings<Scalar> again = settings_.sqp;
     again.max_iter = std::min(again.max_iter, settings_.restart_max_iter);
+    again.penalty = settings_.restart_penalty;
     // A restart that is elastic in each of its first 3 iterations with at least 80 % of the
     // first verdict's violation left is abandoned (it is heading for the same least-violation
     // point): on the 206 SQP-infeasible tasks of 1000 random N = 4 tasks this cut the
