@@ -113,14 +113,15 @@ struct PlannerSettings {
   bool restart_on_infeasible = true;
   // The same restart after a cold solve that ends at its iteration cap (margin constraints on).
   bool restart_on_iteration_limit = true;
-  // Iteration cap of that restart (at most sqp.max_iter); one that does not solve keeps the
-  // first verdict, so the restart only ever adds solved plans.
-  int restart_max_iter = 50;
-  // The merit weights of that restart. The first solve uses sqp.penalty (per row by default);
+  // The merit weights of the restart. The first solve uses sqp.penalty (per row by default);
   // the restart, a second chance, takes another path with the other rule. On Table I's 1000
   // tasks (seed 1) per-row weights in both solves gained 5 valid plans in the margin cells
   // and lost one (N4, state), which one weight in the restart keeps; seeds 2 and 3: +1, +4.
+  // (Beside the flags: it fits in their padding.)
   SqpPenalty restart_penalty = SqpPenalty::monotone;
+  // Iteration cap of the restart (at most sqp.max_iter); one that does not solve keeps the
+  // first verdict, so the restart only ever adds solved plans.
+  int restart_max_iter = 50;
   // Iteration cap of a warm replan (at most sqp.max_iter); one that does not solve within it,
   // or is declared infeasible, is solved again from the cold guess.
   int replan_max_iter = 20;
