@@ -421,9 +421,9 @@ class SqpSolver {
       const Scalar wf = feasibility_only ? Scalar(0) : Scalar(1);  // weight of f in the merit
       const Scalar wv = feasibility_only ? Scalar(1) : nu;
       const bool row_merit = per_row && !elastic;  // a regular step meets its linearisation: lin_viol = 0
-      const Scalar phi0 = row_merit ? w.ev.f + weighted_violation(w.ev, mu) : wf * w.ev.f + wv * viol;
-      Scalar D = row_merit ? w.ev.grad.dot(w.d) - weighted_violation(w.ev, mu)
-                           : wf * w.ev.grad.dot(w.d) - wv * (viol - lin_viol);
+      const Scalar row_viol = row_merit ? weighted_violation(w.ev, mu) : Scalar(0);
+      const Scalar phi0 = row_merit ? w.ev.f + row_viol : wf * w.ev.f + wv * viol;
+      Scalar D = row_merit ? w.ev.grad.dot(w.d) - row_viol : wf * w.ev.grad.dot(w.d) - wv * (viol - lin_viol);
       if (!feasibility_only) D = std::min(D, -Scalar(0.5) * w.d.dot(w.B * w.d));
       const Scalar dn = w.d.template lpNorm<Eigen::Infinity>();
       if (dn <= Scalar(10) * eps() * (Scalar(1) + w.x.template lpNorm<Eigen::Infinity>())) {

@@ -59,7 +59,7 @@ struct SqpSettings {
   // Max constraint violation (absolute). double: ~4e-10, float: ~7e-5.
   Scalar tol_feas = std::pow(eps(), Scalar(0.6));
   std::uint64_t time_budget_us = 0;  // 0: no time budget
-  Scalar penalty_init = Scalar(1);   // initial l1 penalty weight (raised as needed)
+  Scalar penalty_init = Scalar(1);   // initial l1 penalty weight (raised as needed; per row also lowered)
   // Per row: a row whose multiplier is small is not priced at the largest one, so the steps
   // that bend it slightly are not cut to nothing (HS116 with BFGS crept for 500 iterations
   // with one weight of 2e4 on every row), and weights fall as the multipliers do (HS46 with
@@ -170,7 +170,7 @@ struct SqpResult {
   Scalar max_violation = Scalar(0);  // max |c_E|, max(0, -c_I), bound violation
   Scalar stationarity = Scalar(0);   // |grad L|_inf / max(1, |multipliers|_inf)
   Scalar complementarity = Scalar(0);
-  Scalar penalty = Scalar(0);        // final l1 penalty weight
+  Scalar penalty = Scalar(0);        // final l1 penalty weight (per row: the largest, or the elastic one)
   int iterations = 0;
   int elastic_iterations = 0;
   // When a QP subproblem failed and ended the solve (status iteration_limit or
