@@ -182,15 +182,19 @@ Tally run_part0(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part1(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part2(bool single, fmp::SqpHessian mode, double tol);
 Tally run_part3(bool single, fmp::SqpHessian mode, double tol);
-// HS106 in double, BFGS, default settings but SqpSettings::bfgs_box_scaling (hs_part3.cpp, where
-// its shape's solver is compiled).
-Outcome run_hs106_bfgs(bool box_scaling);
-// HS56 in double, exact Hessian, default settings but SqpSettings::exact_step_limit (hs_part3.cpp).
-Outcome run_hs56_exact(double step_limit);
-// HS46 in double, BFGS, default settings but SqpSettings::penalty (hs_part3.cpp).
-Outcome run_hs46_bfgs(fmp::SqpPenalty penalty);
-// HS116 in double, default settings but the Hessian mode and SqpSettings::penalty (hs_part1.cpp).
-Outcome run_hs116(fmp::SqpHessian mode, fmp::SqpPenalty penalty);
+// One problem in double from its standard start with `settings` (its Hessian mode included),
+// to 1e-6. Instantiated (below, extern) only in the part that compiles the problem's shape.
+template <class Def>
+Outcome run_with(const fmp::SqpSettings<double>& settings) {
+  return run_one<double, Def>(ShapeOf<double, Def>::template of<Def>(), settings.hessian, 1e-6, &settings);
+}
+#define FMP_HS_RUN_WITH(Def, K)                                                                  \
+  static_assert(part_of(Def::n, Def::me, Def::mi) == K, #Def "'s shape is compiled in another part"); \
+  template Outcome run_with<Def>(const fmp::SqpSettings<double>&)
+extern template Outcome run_with<HS46>(const fmp::SqpSettings<double>&);
+extern template Outcome run_with<HS56>(const fmp::SqpSettings<double>&);
+extern template Outcome run_with<HS106>(const fmp::SqpSettings<double>&);
+extern template Outcome run_with<HS116>(const fmp::SqpSettings<double>&);
 // HS38, HS71, HS100, HS118: one problem of each shape (hs_shapes.cpp).
 Tally run_shapes(bool single, fmp::SqpHessian mode, double tol);
 

@@ -62,17 +62,36 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 // 1e-4 of their length until the cap; HS46's multipliers fall to 1e-9 while the weight stays 1,
 // and its steps are cut the same way. Per-row weights by Powell's rule solve both. They also
 // take HS116's exact mode to another local minimum, which one weight does not.
+namespace {
+// Default settings but the Hessian mode and one more change.
+template <class Change>
+fmp::SqpSettings<double> settings(fmp::SqpHessian mode, Change change) {
+  fmp::SqpSettings<double> s;
+  s.hessian = mode;
+  change(s);
+  return s;
+}
+auto penalty(fmp::SqpPenalty p) {
+  return [p](fmp::SqpSettings<double>& s) { s.penalty = p; };
+}
+}  // namespace
+
 TEST_CASE("SQP per-row merit weights solve HS46 and HS116 with BFGS, one weight creeps to the cap", "[sqp][hs]") {
   using fmp::SqpHessian;
   using fmp::SqpPenalty;
-  for (const hs::Outcome& o : {hs::run_hs46_bfgs(SqpPenalty::per_row), hs::run_hs116(SqpHessian::bfgs, SqpPenalty::per_row)}) {
-    CHECK(o.at_optimum);
-    CHECK(o.second_order);
+  for (const SqpPenalty p : {SqpPenalty::per_row, SqpPenalty::monotone}) {
+    const auto set = settings(SqpHessian::bfgs, penalty(p));
+    for (const hs::Outcome& o : {hs::run_with<hs::HS46>(set), hs::run_with<hs::HS116>(set)}) {
+      if (p == SqpPenalty::per_row) {
+        CHECK(o.at_optimum);
+        CHECK(o.second_order);
+      } else {
+        CHECK(o.status == fmp::Status::iteration_limit);
+      }
+    }
   }
-  for (const hs::Outcome& o : {hs::run_hs46_bfgs(SqpPenalty::monotone), hs::run_hs116(SqpHessian::bfgs, SqpPenalty::monotone)})
-    CHECK(o.status == fmp::Status::iteration_limit);
-  const hs::Outcome exact_rows = hs::run_hs116(SqpHessian::exact, SqpPenalty::per_row);
-  const hs::Outcome exact_one = hs::run_hs116(SqpHessian::exact, SqpPenalty::monotone);
+  const hs::Outcome exact_rows = hs::run_with<hs::HS116>(settings(SqpHessian::exact, penalty(SqpPenalty::per_row)));
+  const hs::Outcome exact_one = hs::run_with<hs::HS116>(settings(SqpHessian::exact, penalty(SqpPenalty::monotone)));
   CHECK(exact_one.at_optimum);
   CHECK(exact_rows.status == fmp::Status::solved);
   CHECK(exact_rows.second_order);
@@ -81,8 +100,15 @@ TEST_CASE("SQP per-row merit weights solve HS46 and HS116 with BFGS, one weight 
 
 // HS106's variables have boxes 990 to 9900 wide: a BFGS model that starts as a multiple of the
 // identity stalls at f = 8171 until the cap; started in units of the boxes, it is solved.
+// (One merit weight: per-row weights solve HS106 in the identity's units too.)
 TEST_CASE("SQP BFGS in the units of the variables' boxes solves HS106, the identity does not", "[sqp][hs]") {
-  const hs::Outcome scaled = hs::run_hs106_bfgs(true), unscaled = hs::run_hs106_bfgs(false);
+  auto boxes = [](bool on) {
+    return settings(fmp::SqpHessian::bfgs, [on](fmp::SqpSettings<double>& s) {
+      s.bfgs_box_scaling = on;
+      s.penalty = fmp::SqpPenalty::monotone;
+    });
+  };
+  const hs::Outcome scaled = hs::run_with<hs::HS106>(boxes(true)), unscaled = hs::run_with<hs::HS106>(boxes(false));
   CHECK(scaled.at_optimum);
   CHECK(scaled.second_order);
   CHECK(unscaled.status == fmp::Status::iteration_limit);
@@ -94,7 +120,10 @@ TEST_CASE("SQP BFGS in the units of the variables' boxes solves HS106, the ident
 // unbounded below along it, and the next step is 2.8e8 long. Limited to 1 + |x|_inf, the first
 // trial stays where the model means something.
 TEST_CASE("SQP exact-Hessian step limit solves HS56, the unlimited step runs away", "[sqp][hs]") {
-  const hs::Outcome limited = hs::run_hs56_exact(1.0), unlimited = hs::run_hs56_exact(0.0);
+  auto limit = [](double l) {
+    return settings(fmp::SqpHessian::exact, [l](fmp::SqpSettings<double>& s) { s.exact_step_limit = l; });
+  };
+  const hs::Outcome limited = hs::run_with<hs::HS56>(limit(1.0)), unlimited = hs::run_with<hs::HS56>(limit(0.0));
   CHECK(limited.at_optimum);
   CHECK(limited.second_order);
   CHECK(!unlimited.at_optimum);
