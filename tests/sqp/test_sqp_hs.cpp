@@ -55,13 +55,13 @@ TEST_CASE("SQP Hock-Schittkowski: the set is the extended one", "[sqp][hs]") {
 // and so does a fixed one until it is taken off the list.
 //   HS16        another local minimum from the standard start (a verified second-order point;
 //               Ipopt's interior path reaches the global one)
-//   HS116       exact only: another local minimum, f = 97.59103 in 8 iterations (a verified
-//               second-order point); with one merit weight the exact mode reaches f* instead
 // With one merit weight for every row, a row whose multiplier is small is priced at the
 // largest: HS116's BFGS steps (0.1 long) bend such a row by 2e-3, priced at 2e4, and are cut to
 // 1e-4 of their length until the cap; HS46's multipliers fall to 1e-9 while the weight stays 1,
 // and its steps are cut the same way. Per-row weights by Powell's rule solve both. They also
-// take HS116's exact mode to another local minimum, which one weight does not.
+// take HS116's exact mode to another local minimum (f = 97.59103 in 8 iterations, a verified
+// second-order point), which one weight does not: SqpPenalty::automatic, the default, uses
+// one weight with the exact Hessian.
 namespace {
 // Default settings but the Hessian mode and one more change.
 template <class Change>
@@ -96,6 +96,10 @@ TEST_CASE("SQP per-row merit weights solve HS46 and HS116 with BFGS, one weight 
   CHECK(exact_rows.status == fmp::Status::solved);
   CHECK(exact_rows.second_order);
   CHECK(exact_rows.f > hs::HS116::fstar + 1e-3);
+  // The default rule is one weight with the exact Hessian: the same iterates.
+  const hs::Outcome exact_default = hs::run_with<hs::HS116>(settings(SqpHessian::exact, [](fmp::SqpSettings<double>&) {}));
+  CHECK(exact_default.f == exact_one.f);
+  CHECK(exact_default.iterations == exact_one.iterations);
 }
 
 // HS106's variables have boxes 990 to 9900 wide: a BFGS model that starts as a multiple of the
@@ -142,8 +146,8 @@ TEST_CASE("SQP Hock-Schittkowski, double, BFGS: at the optimum except the listed
 TEST_CASE("SQP Hock-Schittkowski, double, exact Hessian: at the optimum except the listed misses", "[sqp][hs]") {
   const Tally t = run_all(false, fmp::SqpHessian::exact, 1e-6);
   CHECK(hs::joined(t.not_second_order) == "");  // names them on failure
-  CHECK(hs::joined(t.misses) == "HS116 HS16");
-  CHECK(t.at_optimum == t.problems - 2);
+  CHECK(hs::joined(t.misses) == "HS16");
+  CHECK(t.at_optimum == t.problems - 1);
 }
 
 TEST_CASE("SQP Hock-Schittkowski, float, both modes: >= 90 % at the optimum (1e-3)", "[sqp][hs][float]") {

@@ -148,6 +148,9 @@ struct PlannerSettings {
     s.tol_infeasible = Scalar(1e-3);  // infeasibility verdicts sooner (SQP defaults: 1e-6, 6)
     s.stall_iters = 4;
     s.bound_push = Scalar(0);  // the cold guess is already a heuristic inside the box
+    // Per-row merit weights even with the exact Hessian: on Table I they solve more cold
+    // plans than one weight (the restart uses the other rule: restart_penalty).
+    s.penalty = SqpPenalty::per_row;
     // Float: the networks' rounding noise keeps the scaled stationarity near sqrt(eps).
     if (sizeof(Scalar) < sizeof(double)) {
       s.tol_opt = Scalar(1e-3);

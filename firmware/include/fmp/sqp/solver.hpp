@@ -8,8 +8,9 @@
 //  - Globalisation: l1 exact penalty phi = f + sum_i mu_i |c_i|^- (|c_E,i|, max(0, -c_I,i)),
 //    Armijo backtracking on its directional derivative. SqpSettings::penalty: one weight
 //    mu_i = nu >= 1.5 |lambda|_inf, never decreased, or a weight per row by Powell's rule
-//    mu_i = max(need_i, (mu_i + need_i) / 2), need_i = 1.5 |lambda_i| (as SLSQP). Elastic steps
-//    are judged with the one weight nu of the elastic QP.
+//    mu_i = max(need_i, (mu_i + need_i) / 2), need_i = 1.5 |lambda_i| (as SLSQP); by default
+//    per row with BFGS and one weight with the exact Hessian. Elastic steps are judged with
+//    the one weight nu of the elastic QP.
 //    With the exact Hessian the first trial is at most SqpSettings::exact_step_limit long.
 //  - Elastic mode: when the linearised constraints are inconsistent, the l1-relaxed QP
 //    (one slack t >= 0 per row, |c_E + J_E d| <= t_E and c_I + J_I d + t_I >= 0, weight nu)
@@ -278,7 +279,7 @@ class SqpSolver {
     if (start.has_multipliers) nu = std::min(std::max(nu, Scalar(1.5) * max_multiplier(w)), set.penalty_max);
     // Per-row weights (SqpPenalty::per_row) for the merit of regular steps; on the stack, not in
     // the workspace, since they only live for one solve.
-    const bool per_row = set.penalty == SqpPenalty::per_row;
+    const bool per_row = set.penalty == SqpPenalty::per_row || (set.penalty == SqpPenalty::automatic && !exact);
     RowWeights mu = RowWeights::Constant(nu);
     w.qp_result.active.clear();
     w.eqp_result.active.clear();

@@ -43,8 +43,10 @@ struct NlpEvaluation {
 enum class SqpHessian : std::uint8_t { bfgs = 0, exact = 1 };
 
 // The weights of the l1 merit function: one weight for every row, never decreased, or one
-// weight per row that follows its own multiplier by Powell's rule (as SLSQP does).
-enum class SqpPenalty : std::uint8_t { monotone = 0, per_row = 1 };
+// weight per row that follows its own multiplier by Powell's rule (as SLSQP does), or the
+// rule that measured best with the Hessian mode (automatic: per row with BFGS, one weight
+// with the exact Hessian).
+enum class SqpPenalty : std::uint8_t { monotone = 0, per_row = 1, automatic = 2 };
 
 template <typename Scalar>
 struct SqpSettings {
@@ -63,8 +65,10 @@ struct SqpSettings {
   // Per row: a row whose multiplier is small is not priced at the largest one, so the steps
   // that bend it slightly are not cut to nothing (HS116 with BFGS crept for 500 iterations
   // with one weight of 2e4 on every row), and weights fall as the multipliers do (HS46 with
-  // BFGS, multipliers near 1e-9). Elastic steps keep the one weight of their QP either way.
-  SqpPenalty penalty = SqpPenalty::per_row;
+  // BFGS, multipliers near 1e-9). The exact Hessian's Newton steps do not creep, and per-row
+  // weights let HS116's exact first steps cross to another local minimum: automatic uses one
+  // weight there. Elastic steps keep the one weight of their QP either way.
+  SqpPenalty penalty = SqpPenalty::automatic;
   // Cap on the penalty weight; multipliers beyond it switch to elastic mode.
   // double: ~6.7e7, float: ~2.9e3.
   Scalar penalty_max = Scalar(1) / std::sqrt(eps());
@@ -119,7 +123,8 @@ Status validate(const SqpSettings<Scalar>& s) {
   if (s.max_iter < 1 || s.max_backtracks < 1 || s.stall_iters < 0) return Status::bad_settings;
   if (s.abandon_iter < 1 || s.abandon_elastic < 0 || std::isnan(s.abandon_violation)) return Status::bad_settings;
   if (s.hessian != SqpHessian::bfgs && s.hessian != SqpHessian::exact) return Status::bad_settings;
-  if (s.penalty != SqpPenalty::monotone && s.penalty != SqpPenalty::per_row) return Status::bad_settings;
+  if (s.penalty != SqpPenalty::monotone && s.penalty != SqpPenalty::per_row && s.penalty != SqpPenalty::automatic)
+    return Status::bad_settings;
   if (!(s.stall_reduction >= Scalar(0) && s.stall_reduction < Scalar(1))) return Status::bad_settings;
   if (!(s.tol_infeasible >= Scalar(0) && s.tol_infeasible < Scalar(1))) return Status::bad_settings;
   if (!qp_finite_positive(s.tol_opt) || !qp_finite_positive(s.tol_feas)) return Status::bad_settings;
