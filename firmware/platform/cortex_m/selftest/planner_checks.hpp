@@ -129,7 +129,7 @@ void measure_planner(Meter& m, FootstepPlanner<T, N>& planner, int tasks = 1,
 // each task and, when it is solved, the warm replan() from its s_1. Prints the median, 90th
 // percentile and maximum of each, and how many are within `target`. Sorting needs the counts
 // in memory: at most kMaxRandomTasks tasks (static storage, no heap).
-inline constexpr int kMaxRandomTasks = 64;
+inline constexpr int kMaxRandomTasks = 256;  // issue 18 measures its tails over >= 256
 
 inline double splitmix_uniform(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -211,11 +211,11 @@ void measure_planner_random(Meter& m, FootstepPlanner<T, N>& planner, int tasks,
 }
 
 // Deadlines on the instruction clock: cold plans of `tasks` random tasks (the same draw as
-// measure_planner_random, continued past its 64) with time budgets of 0.5, 1, 2 and 4 million
-// instructions (cortex_m::InstructionClock). For each budget: the worst overshoot (instructions
-// spent beyond the budget, entry to return), which must be at most 10 % of the budget + 50 000
-// (a failure otherwise), how many plans the budget cut short (time_limit) and how many of those
-// have a first action the planner calls safe (in the box, margin >= epsilon).
+// measure_planner_random, continued past its kMaxRandomTasks) with time budgets of 0.5, 1, 2 and 4
+// million instructions (cortex_m::InstructionClock). For each budget: the worst overshoot
+// (instructions spent beyond the budget, entry to return), which must be at most 10 % of the
+// budget + 50 000 (a failure otherwise), how many plans the budget cut short (time_limit) and how
+// many of those have a first action the planner calls safe (in the box, margin >= epsilon).
 template <typename T, int N>
 void measure_planner_deadline(Meter& m, FootstepPlanner<T, N>& planner, int tasks) {
   using Planner = FootstepPlanner<T, N>;
