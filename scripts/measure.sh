@@ -7,9 +7,12 @@
 #                           [--build-dir DIR] [--no-build] [--jobs N] [--models-config NAME]
 #   bash scripts/measure.sh --check FILE | --check-quick FILE
 #
-# Sections: sim, models, table1, ipopt, hs, planner, qp, m7, hil, robots (the default: all of
-# them) and suite (the whole test suite, timed; only when named in --only).
-#   --quick          small task counts and short benchmark times; skips ipopt, m7, hil and robots
+# Sections: sim, models, table1, ipopt, hs, planner, qp, qppeers, m7, hil, robots (the default:
+# all of them) and suite (the whole test suite, timed; only when named in --only).
+# qppeers needs source checkouts of eiquadprog and DAQP in FMP_EIQUADPROG_SOURCE_DIR and
+# FMP_DAQP_SOURCE_DIR (neither is a Debian package); without them it says so.
+#   --quick          small task counts and short benchmark times; skips ipopt, qppeers, m7, hil
+#                    and robots
 #   --only LIST      regenerate these sections; the others are kept from FILE as they are
 #   --out FILE       where to write (default docs/results.md)
 #   --work DIR       raw outputs of every command (default out/measure)
@@ -32,8 +35,8 @@ cd "$root"
 
 # main: everything but the formatter; called on the last line, once write_formatter is defined.
 main() {
-ALL_SECTIONS=(sim models table1 ipopt hs planner qp m7 hil robots suite)
-DEFAULT_SECTIONS=(sim models table1 ipopt hs planner qp m7 hil robots)
+ALL_SECTIONS=(sim models table1 ipopt hs planner qp qppeers m7 hil robots suite)
+DEFAULT_SECTIONS=(sim models table1 ipopt hs planner qp qppeers m7 hil robots)
 QUICK=0
 ONLY=""
 OUT=docs/results.md
@@ -276,6 +279,29 @@ measure_qp() {
     --benchmark_format=json
 }
 
+measure_qppeers() {
+  [ $QUICK -eq 0 ] || { skip_quick qppeers; return 0; }
+  local e=${FMP_EIQUADPROG_SOURCE_DIR:-} q=${FMP_DAQP_SOURCE_DIR:-} b=build/qp-peers v
+  if [ -z "$e" ] || [ -z "$q" ]; then
+    echo "FMP_EIQUADPROG_SOURCE_DIR and FMP_DAQP_SOURCE_DIR (source checkouts of eiquadprog and DAQP) are not set" \
+      > "$WORK/qppeers/unavailable.txt"
+    return 0
+  fi
+  for v in "$e" "$q"; do
+    git -C "$v" describe --always --dirty 2>/dev/null || git -C "$v" rev-parse --short HEAD 2>/dev/null || echo "no git"
+  done > "$WORK/qppeers/versions.txt"
+  if [ $DO_BUILD -eq 1 ]; then
+    run qppeers "$WORK/qppeers/configure.txt" cmake -S "$root" -B "$root/$b" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DFMP_EIQUADPROG_SOURCE_DIR="$e" -DFMP_DAQP_SOURCE_DIR="$q"
+    run qppeers "$WORK/qppeers/build.txt" cmake --build "$root/$b" -j"$JOBS" \
+      --target bench_qp_peers bench_qp_peers_scalar bench_qp_peers_avx2
+  fi
+  for v in "" _scalar _avx2; do
+    need "$root/$b/benchmarks/bench_qp_peers$v"
+    run qppeers "$WORK/qppeers/peers$v.txt" "$root/$b/benchmarks/bench_qp_peers$v"
+  done
+}
+
 measure_m7() {
   [ $QUICK -eq 0 ] || { skip_quick m7; return 0; }
   local b=build/cortex-m7
@@ -380,6 +406,7 @@ TITLES = {
     "hs": "SQP on the Hock-Schittkowski set",
     "planner": "Planner speed on the host",
     "qp": "QP and SQP solve times on the host",
+    "qppeers": "The QP beside eiquadprog and DAQP",
     "m7": "Cortex-M7",
     "hil": "Hardware in the loop",
     "robots": "A second robot",
@@ -912,6 +939,38 @@ def sec_qp(d):
     return "\n".join(o) + "\n"
 
 
+def sec_qppeers(d):
+    if os.path.exists(os.path.join(d, "unavailable.txt")):
+        return "Not measured: %s.\n" % read(os.path.join(d, "unavailable.txt")).strip()
+    versions = read(os.path.join(d, "versions.txt"), "").split()
+    o = ["`bench_qp_peers` (benchmarks/qp_peers_bench.cpp): fmp's dense QP, eiquadprog's fixed-size `RtEiquadprog` "
+         "(its bounds as 2n rows) and DAQP (bounds native, equalities as active immutable rows; a workspace allocated "
+         "once per size, then a full update of the factorisation and data per problem) in one process, on random "
+         "dense QPs of the planner's sizes: n variables, n/2 dense equalities, n dense inequalities, bounds on every "
+         "variable; 200 of each size, cold starts, setup included. A verdict is wrong when an optimum differs from the "
+         "best objective any solver found by more than 1e-6 relative or violates a constraint by more than 1e-6, or "
+         "when a feasible problem is declared infeasible; `other`: any other status. Time: per problem the best of 5 "
+         "batches of 20 solves; median and 90th percentile over the problems, and the median over the problems of "
+         "the solver's time divided by fmp's." +
+         (" Peers: eiquadprog `%s`, DAQP `%s`." % (versions[0], versions[1]) if len(versions) == 2 else "") + "\n"]
+    for v, label in (("", "The portable build (SSE2)"), ("_scalar", "Scalar (no vectorisation: -fno-tree-vectorize, "
+                     "EIGEN_DONT_VECTORIZE; nearer the Cortex-M7)"), ("_avx2", "x86-64-v3 (AVX2 + FMA)")):
+        rows = [l for l in read(os.path.join(d, "peers%s.txt" % v)).splitlines() if l.startswith("|")]
+        if not v:
+            o += ["Verdicts, the portable build:\n", rows[0].replace(" median µs | p90 µs | time / fmp's |", ""),
+                  rows[1][:-12]]
+            o += ["| " + " | ".join(x.strip() for x in r.split("|")[1:8]) + " |" for r in rows[2:]]
+            o.append("")
+        o += ["%s, the convex family:\n" % label, "| n | solver | median µs | p90 µs | time / fmp's |",
+              "|---|---|---|---|---|"]
+        for r in rows[2:]:
+            c = [x.strip() for x in r.split("|")[1:-1]]
+            if c[1] == "convex":
+                o.append("| %s | %s | %s | %s | %s |" % (c[0], c[2], c[7], c[8], c[9]))
+        o.append("")
+    return "\n".join(o)
+
+
 def sec_m7(d):
     if os.path.exists(os.path.join(d, "unavailable.txt")):
         return "Not measured: %s.\n" % read(os.path.join(d, "unavailable.txt")).strip()
@@ -1210,6 +1269,7 @@ EXPECT = {
     "hs": [r"^\| double \| \d+ / \d+ \| \d+ / \d+ \|$", r"^\| float \| \d+ / \d+ \| \d+ / \d+ \|$"],
     "planner": [r"^\| state objective \(the default\) \| [0-9.]+ \| [0-9.]+ (µs|ms) / \**[0-9.]+ (µs|ms)\**"],
     "qp": [r"^\| QP of the N = 4 planner's size, cold, double \| [0-9.]+ (µs|ms) \|"],
+    "qppeers": [r"^\| 26 \| DAQP \| [0-9.]+ \| [0-9.]+ \| [0-9.]+ \|$"],
     "m7": [r"^- Flash [0-9,]+ B of \d+ KiB", r"cold plans [0-9.]+ M"],
     "hil": [r"^- Margin planner, [0-9,]+ steps", r"^- Faults on the ApexState"],
     "robots": [r"^\| 4 steps, no objective \| [0-9.]+ / [0-9.]+ / [0-9.]+ \|", r"^- HIL: [0-9,]+ lockstep steps"],
