@@ -291,9 +291,9 @@ measure_qppeers() {
     git -C "$v" describe --always --dirty 2>/dev/null || git -C "$v" rev-parse --short HEAD 2>/dev/null || echo "no git"
   done > "$WORK/qppeers/versions.txt"
   if [ $DO_BUILD -eq 1 ]; then
-    run qppeers "$WORK/qppeers/configure.txt" cmake -S "$root" -B "$root/$b" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    run qppeers "$WORK/qppeers/configure.txt" cmake -S . -B "$b" -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DFMP_EIQUADPROG_SOURCE_DIR="$e" -DFMP_DAQP_SOURCE_DIR="$q"
-    run qppeers "$WORK/qppeers/build.txt" cmake --build "$root/$b" -j"$JOBS" \
+    run qppeers "$WORK/qppeers/build.txt" cmake --build "$b" -j"$JOBS" \
       --target bench_qp_peers bench_qp_peers_scalar bench_qp_peers_avx2
   fi
   for v in "" _scalar _avx2; do
