@@ -351,6 +351,21 @@ class QpSolver {
     }
     return ax;
   }
+  // row_x's two results one at a time: a_r'x, summed as row_x sums it, and max_j |a_rj x_j|.
+  static Scalar row_value(const Workspace& w, int r) {
+    const int b = bound_index(w, r);
+    if (b >= 0) return w.x(b);
+    Scalar ax = Scalar(0);
+    for (int j = 0; j < w.n; ++j) ax += w.A(r, j) * w.x(j);
+    return ax;
+  }
+  static Scalar row_magnitude(const Workspace& w, int r) {
+    const int b = bound_index(w, r);
+    if (b >= 0) return std::abs(w.x(b));
+    Scalar mag = Scalar(0);
+    for (int j = 0; j < w.n; ++j) mag = std::max(mag, std::abs(w.A(r, j) * w.x(j)));
+    return mag;
+  }
   // np = side * row (general rows; a bound's is side * e_j), and its right-hand side b (np'x >= b).
   static Scalar load_normal(Workspace& w, int row, int sd) {
     if (bound_index(w, row) < 0)
@@ -373,15 +388,36 @@ class QpSolver {
     if (b < 0)
       for (int i = 0; i < n; ++i)
         if (w.np(i) != Scalar(0)) nz[nnz++] = i;
+    if (b >= 0) {
+      for (int k = 0; k < n; ++k) w.d(k) = Scalar(sd) * w.J(b, k);
+    } else {
+      // Four columns at a time: four independent sums, each in the order of a single one (the
+      // same d), so that the additions do not wait on each other.
+      int k = 0;
+      for (; k + 4 <= n; k += 4) {
+        Scalar v0 = Scalar(0), v1 = Scalar(0), v2 = Scalar(0), v3 = Scalar(0);
+        for (int m = 0; m < nnz; ++m) {
+          const int i = nz[m];
+          const Scalar p = w.np(i);
+          v0 += w.J(i, k) * p;
+          v1 += w.J(i, k + 1) * p;
+          v2 += w.J(i, k + 2) * p;
+          v3 += w.J(i, k + 3) * p;
+        }
+        w.d(k) = v0;
+        w.d(k + 1) = v1;
+        w.d(k + 2) = v2;
+        w.d(k + 3) = v3;
+      }
+      for (; k < n; ++k) {
+        Scalar v = Scalar(0);
+        for (int m = 0; m < nnz; ++m) v += w.J(nz[m], k) * w.np(nz[m]);
+        w.d(k) = v;
+      }
+    }
     Scalar all = Scalar(0), tail = Scalar(0);
     for (int k = 0; k < n; ++k) {
-      Scalar v = Scalar(0);
-      if (b >= 0) {
-        v = Scalar(sd) * w.J(b, k);
-      } else {
-        for (int m = 0; m < nnz; ++m) v += w.J(nz[m], k) * w.np(nz[m]);
-      }
-      w.d(k) = v;
+      const Scalar v = w.d(k);
       all += v * v;
       if (k >= w.q) tail += v * v;
     }
@@ -571,6 +607,31 @@ class QpSolver {
       ++w.iterations;
     }
   }
+  // z = J2 d2 (the primal step direction), four rows at a time: four independent sums, each in
+  // the order of k of a single one (the same z), so that the additions do not wait on each other.
+  static void step_direction(Workspace& w) {
+    const int n = w.n, q = w.q;
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+      Scalar v0 = Scalar(0), v1 = Scalar(0), v2 = Scalar(0), v3 = Scalar(0);
+      for (int k = q; k < n; ++k) {
+        const Scalar dk = w.d(k);
+        v0 += w.J(i, k) * dk;
+        v1 += w.J(i + 1, k) * dk;
+        v2 += w.J(i + 2, k) * dk;
+        v3 += w.J(i + 3, k) * dk;
+      }
+      w.z(i) = v0;
+      w.z(i + 1) = v1;
+      w.z(i + 2) = v2;
+      w.z(i + 3) = v3;
+    }
+    for (; i < n; ++i) {
+      Scalar v = Scalar(0);
+      for (int k = q; k < n; ++k) v += w.J(i, k) * w.d(k);
+      w.z(i) = v;
+    }
+  }
   static Status gi_loop(Workspace& w, const Settings& s) {
     const int n = w.n;
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
@@ -582,11 +643,17 @@ class QpSolver {
         if (st == 1 || st == -1 || st == 2 || st == 4) continue;
         const Scalar lo = w.lo(r), hi = w.hi(r);
         if (!finite(lo) && !finite(hi)) continue;
-        Scalar mag;
-        const Scalar ax = row_x(w, r, mag);
+        // The row's scale (row_magnitude) only matters for a row violated beyond the tolerance
+        // without it, since it can only raise the threshold: most rows never need it.
+        const Scalar ax = row_value(w, r);
+        Scalar mag = Scalar(-1);
+        auto scale_of = [&](Scalar bound) {
+          if (mag < Scalar(0)) mag = row_magnitude(w, r);
+          return std::max(std::abs(bound), mag);
+        };
         if (finite(lo)) {
           const Scalar v = lo - ax;
-          if (v > s.feas_tol * (Scalar(1) + std::max(std::abs(lo), mag)) && v > best) {
+          if (v > best && v > s.feas_tol * (Scalar(1) + std::abs(lo)) && v > s.feas_tol * (Scalar(1) + scale_of(lo))) {
             best = v;
             p = r;
             ps = +1;
@@ -594,7 +661,7 @@ class QpSolver {
         }
         if (finite(hi)) {
           const Scalar v = ax - hi;
-          if (v > s.feas_tol * (Scalar(1) + std::max(std::abs(hi), mag)) && v > best) {
+          if (v > best && v > s.feas_tol * (Scalar(1) + std::abs(hi)) && v > s.feas_tol * (Scalar(1) + scale_of(hi))) {
             best = v;
             p = r;
             ps = -1;
@@ -610,11 +677,7 @@ class QpSolver {
         const Scalar dep = compute_d(w, p, ps);
         const int q = w.q;
         Scalar zn = Scalar(0);  // z'np = |d2|^2
-        for (int i = 0; i < n; ++i) {
-          Scalar v = Scalar(0);
-          for (int k = q; k < n; ++k) v += w.J(i, k) * w.d(k);
-          w.z(i) = v;
-        }
+        step_direction(w);  // z = J2 d2
         for (int k = q; k < n; ++k) zn += w.d(k) * w.d(k);
         for (int i = q - 1; i >= 0; --i) {  // r = R^{-1} d1
           Scalar v = w.d(i);
