@@ -136,6 +136,7 @@ enum class Verdict { optimum, infeasible, other };
 
 struct Outcome {
   Verdict verdict = Verdict::other;
+  int iterations = 0;  // the solver's own count: active-set changes
   double f = kInf, viol = kInf;
   std::vector<double> x;
 };
@@ -173,6 +174,7 @@ struct FmpRunner {
   Outcome outcome(fmp::Status s) const {
     Outcome o;
     o.verdict = s == fmp::Status::solved ? Verdict::optimum : s == fmp::Status::infeasible ? Verdict::infeasible : Verdict::other;
+    o.iterations = r.iterations;
     o.x.assign(r.x.data(), r.x.data() + N);
     return o;
   }
@@ -217,6 +219,7 @@ struct EiquadprogRunner {
     o.verdict = s == eiquadprog::solvers::RT_EIQUADPROG_OPTIMAL      ? Verdict::optimum
                 : s == eiquadprog::solvers::RT_EIQUADPROG_INFEASIBLE ? Verdict::infeasible
                                                                      : Verdict::other;
+    o.iterations = solver.getIteratios();
     o.x.assign(x.data(), x.data() + N);
     return o;
   }
@@ -295,6 +298,7 @@ struct DaqpRunner {
   Outcome outcome(int flag) const {
     Outcome o;
     o.verdict = flag == DAQP_EXIT_OPTIMAL ? Verdict::optimum : flag == DAQP_EXIT_INFEASIBLE ? Verdict::infeasible : Verdict::other;
+    o.iterations = res.iter;
     o.x = x;
     return o;
   }
@@ -322,8 +326,16 @@ double quantile(std::vector<double> v, double q) {
 
 struct Tally {
   int optimum = 0, infeasible = 0, other = 0, wrong = 0;  // wrong: a wrong optimum or verdict
-  std::vector<double> ns;
+  std::vector<double> ns, iterations;
 };
+
+// fmp's verdicts and solutions, bit for bit (FNV-1a 64): two builds that print the same digest
+// computed the same iterates.
+std::uint64_t g_fmp_digest = 0xcbf29ce484222325ull;
+void digest(const void* data, std::size_t bytes) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) g_fmp_digest = (g_fmp_digest ^ p[i]) * 0x100000001b3ull;
+}
 
 constexpr int kSolvers = 3;
 const char* kSolverNames[kSolvers] = {"fmp", "eiquadprog", "DAQP"};
@@ -341,6 +353,8 @@ void run_size(Family family, int problems, int rounds, int batch, std::uint64_t 
     eiq_run.load(q);
     daqp_run.load(q);
     Outcome o[kSolvers] = {fmp_run.outcome(fmp_run.run()), eiq_run.outcome(eiq_run.run()), daqp_run.outcome(daqp_run.run())};
+    digest(&o[0].verdict, sizeof(o[0].verdict));
+    digest(o[0].x.data(), sizeof(double) * o[0].x.size());
     double best = kInf;  // the reference optimum: the best feasible objective any solver found
     for (Outcome& out : o) {
       bool finite = out.x.size() == std::size_t(N);
@@ -361,6 +375,7 @@ void run_size(Family family, int problems, int rounds, int batch, std::uint64_t 
       t[s].infeasible += out.verdict == Verdict::infeasible;
       t[s].other += out.verdict == Verdict::other;
       t[s].wrong += wrong;
+      t[s].iterations.push_back(out.iterations);
     }
     if (family == Family::convex) {
       t[0].ns.push_back(time_solve([&] { (void)fmp_run.run(); }, rounds, batch));
@@ -370,8 +385,8 @@ void run_size(Family family, int problems, int rounds, int batch, std::uint64_t 
   }
   daqp_run.release();
   for (int s = 0; s < kSolvers; ++s) {
-    std::printf("| %d | %s | %s | %d | %d | %d | %d |", N, name(family), kSolverNames[s], t[s].optimum, t[s].infeasible,
-                t[s].other, t[s].wrong);
+    std::printf("| %d | %s | %s | %d | %d | %d | %d | %.0f |", N, name(family), kSolverNames[s], t[s].optimum,
+                t[s].infeasible, t[s].other, t[s].wrong, quantile(t[s].iterations, 0.5));
     if (family == Family::convex) {
       std::vector<double> ratio(t[s].ns.size());
       for (std::size_t k = 0; k < ratio.size(); ++k) ratio[k] = t[s].ns[k] / t[0].ns[k];
@@ -410,12 +425,14 @@ int main(int argc, char** argv) {
   }
   std::printf("bench_qp_peers: %d problems per size and family, best of %d batches of %d solves, seed %llu\n\n",
               problems, rounds, batch, static_cast<unsigned long long>(seed));
-  std::printf("| n | family | solver | optimum | infeasible | other | wrong | median µs | p90 µs | time / fmp's |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| n | family | solver | optimum | infeasible | other | wrong | median iterations | median µs | p90 µs | "
+              "time / fmp's |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Family f : {Family::convex, Family::semidefinite, Family::infeasible}) {
     run_size<14>(f, problems, rounds, batch, seed);
     run_size<20>(f, problems, rounds, batch, seed);
     run_size<26>(f, problems, rounds, batch, seed);
   }
+  std::printf("\nfmp's verdicts and solutions: digest %016llx\n", static_cast<unsigned long long>(g_fmp_digest));
   return 0;
 }
