@@ -955,18 +955,21 @@ def sec_qppeers(d):
          (" Peers: eiquadprog `%s`, DAQP `%s`." % (versions[0], versions[1]) if len(versions) == 2 else "") + "\n"]
     for v, label in (("", "The portable build (SSE2)"), ("_scalar", "Scalar (no vectorisation: -fno-tree-vectorize, "
                      "EIGEN_DONT_VECTORIZE; nearer the Cortex-M7)"), ("_avx2", "x86-64-v3 (AVX2 + FMA)")):
-        rows = [l for l in read(os.path.join(d, "peers%s.txt" % v)).splitlines() if l.startswith("|")]
+        rows = [[x.strip() for x in l.split("|")[1:-1]]
+                for l in read(os.path.join(d, "peers%s.txt" % v)).splitlines() if l.startswith("|")]
+        col = {name: k for k, name in enumerate(rows[0])}
+        verdicts = ["n", "family", "solver", "optimum", "infeasible", "other", "wrong", "median iterations"]
+        times = ["n", "solver", "median µs", "p90 µs", "time / fmp's"]
         if not v:
-            o += ["Verdicts, the portable build:\n", rows[0].replace(" median µs | p90 µs | time / fmp's |", ""),
-                  rows[1][:-12]]
-            o += ["| " + " | ".join(x.strip() for x in r.split("|")[1:8]) + " |" for r in rows[2:]]
+            o += ["Verdicts, the portable build (iterations: each solver's own count):\n",
+                  "| " + " | ".join(verdicts) + " |", "|" + "---|" * len(verdicts)]
+            o += ["| " + " | ".join(r[col[c]] for c in verdicts) + " |" for r in rows[2:]]
             o.append("")
-        o += ["%s, the convex family:\n" % label, "| n | solver | median µs | p90 µs | time / fmp's |",
-              "|---|---|---|---|---|"]
-        for r in rows[2:]:
-            c = [x.strip() for x in r.split("|")[1:-1]]
-            if c[1] == "convex":
-                o.append("| %s | %s | %s | %s | %s |" % (c[0], c[2], c[7], c[8], c[9]))
+        o += ["%s, the convex family:\n" % label, "| " + " | ".join(times) + " |", "|" + "---|" * len(times)]
+        o += ["| " + " | ".join(r[col[c]] for c in times) + " |" for r in rows[2:] if r[col["family"]] == "convex"]
+        digest = re.search(r"digest ([0-9a-f]+)", read(os.path.join(d, "peers%s.txt" % v)))
+        if digest:
+            o.append("\nDigest of fmp's verdicts and solutions: `%s`." % digest.group(1))
         o.append("")
     return "\n".join(o)
 
