@@ -372,6 +372,13 @@ TEST_CASE("the restart after an SQP infeasibility verdict only ever adds solved 
     }
     solved_without += sb == Status::solved;
     rescued += sb == Status::infeasible && sa == Status::solved;
+    // An SQP verdict `infeasible` is restarted: the plan counts both attempts' iterations.
+    if (sb == Status::infeasible && b.iterations > 0) {
+      CHECK(a.iterations > b.iterations);
+      CHECK(a.iterations <= b.iterations + s.restart_max_iter);
+    } else {
+      CHECK(a.iterations == b.iterations);
+    }
   }
   CHECK(solved_with >= solved_without);
   // The restart earns its cost: at least one first verdict `infeasible` becomes a valid plan.
@@ -463,4 +470,7 @@ TEST_CASE("a cold solve that ends at its iteration cap is restarted, and the res
   REQUIRE(planner->plan(s0, goal, p) == Status::solved);
   check_plan(p, s, s0, goal, 1e-6);
   CHECK(p.min_margin >= s.epsilon - 1e-8);
+  // The plan counts both attempts: the capped first solve's and the restart's.
+  CHECK(p.iterations > s.sqp.max_iter);
+  CHECK(p.iterations <= s.sqp.max_iter + s.restart_max_iter);
 }

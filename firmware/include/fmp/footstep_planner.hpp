@@ -919,7 +919,9 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
       const typename Nlp::Vec first_x = result_.x;
       const Scalar first_f = result_.f, first_violation = result_.max_violation;
       const int first_iterations = result_.iterations;
-      if (Solver::solve(nlp_, again, start, workspace_, result_, clock) == Status::solved) {
+      const bool rescued = Solver::solve(nlp_, again, start, workspace_, result_, clock) == Status::solved;
+      const int restart_iterations = result_.iterations;
+      if (rescued) {
         st = Status::solved;
       } else {
         result_ = typename Solver::Result{};
@@ -927,8 +929,8 @@ Status FootstepPlanner<Scalar, N, PModel, MModel, Goal>::attempt(const Vec2& s0,
         result_.x = first_x;
         result_.f = first_f;
         result_.max_violation = first_violation;
-        result_.iterations = first_iterations;
       }
+      result_.iterations = first_iterations + restart_iterations;  // Plan::iterations: all attempts
     }
   }
   // A plan whose nets cannot be evaluated at the solution is no plan.
