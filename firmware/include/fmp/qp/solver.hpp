@@ -404,10 +404,7 @@ class QpSolver {
           v2 += w.J(i, k + 2) * p;
           v3 += w.J(i, k + 3) * p;
         }
-        w.d(k) = v0;
-        w.d(k + 1) = v1;
-        w.d(k + 2) = v2;
-        w.d(k + 3) = v3;
+        store4(w.d, k, v0, v1, v2, v3);
       }
       for (; k < n; ++k) {
         Scalar v = Scalar(0);
@@ -607,6 +604,14 @@ class QpSolver {
       ++w.iterations;
     }
   }
+  // The four sums of a blocked loop (compute_d, step_direction) into out(k..k+3).
+  template <class V>
+  static void store4(V& out, int k, Scalar v0, Scalar v1, Scalar v2, Scalar v3) {
+    out(k) = v0;
+    out(k + 1) = v1;
+    out(k + 2) = v2;
+    out(k + 3) = v3;
+  }
   // z = J2 d2 (the primal step direction), four rows at a time: four independent sums, each in
   // the order of k of a single one (the same z), so that the additions do not wait on each other.
   static void step_direction(Workspace& w) {
@@ -621,10 +626,7 @@ class QpSolver {
         v2 += w.J(i + 2, k) * dk;
         v3 += w.J(i + 3, k) * dk;
       }
-      w.z(i) = v0;
-      w.z(i + 1) = v1;
-      w.z(i + 2) = v2;
-      w.z(i + 3) = v3;
+      store4(w.z, i, v0, v1, v2, v3);
     }
     for (; i < n; ++i) {
       Scalar v = Scalar(0);
