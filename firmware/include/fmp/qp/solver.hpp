@@ -335,23 +335,7 @@ class QpSolver {
   // unit normal e_j is implicit: a'x is x_j and J'a is row j of J, both O(1) per entry.
   static int bound_index(const Workspace& w, int r) { return r - w.ne - w.ni; }  // < 0: general
   static Scalar row_scale(const Workspace& w, int r) { return bound_index(w, r) < 0 ? w.scale(r) : Scalar(1); }
-  // a_r'x, and mag = max_j |a_rj x_j| (the scale of the relative feasibility tests).
-  static Scalar row_x(const Workspace& w, int r, Scalar& mag) {
-    const int b = bound_index(w, r);
-    if (b >= 0) {
-      mag = std::abs(w.x(b));
-      return w.x(b);
-    }
-    Scalar ax = Scalar(0);
-    mag = Scalar(0);
-    for (int j = 0; j < w.n; ++j) {
-      const Scalar t = w.A(r, j) * w.x(j);
-      ax += t;
-      mag = std::max(mag, std::abs(t));
-    }
-    return ax;
-  }
-  // row_x's two results one at a time: a_r'x, summed as row_x sums it, and max_j |a_rj x_j|.
+  // a_r'x, and max_j |a_rj x_j| (the scale of the relative feasibility tests).
   static Scalar row_value(const Workspace& w, int r) {
     const int b = bound_index(w, r);
     if (b >= 0) return w.x(b);
@@ -537,8 +521,7 @@ class QpSolver {
     w.g0 = w.z;
     for (int r = 0; r < w.nc; ++r) {
       if (w.state[r] != 3) continue;
-      Scalar mag;
-      const Scalar ax = row_x(w, r, mag);
+      const Scalar ax = row_value(w, r), mag = row_magnitude(w, r);
       if (std::abs(ax - w.lo(r)) > Scalar(100) * s.feas_tol * (Scalar(1) + std::max(std::abs(w.lo(r)), mag)))
         return Status::infeasible;
       w.state[r] = 4;
