@@ -1069,6 +1069,18 @@ def sec_m7(d):
               "|---|---|"]
         for kind, what, op, n in meas:
             o.append("| %s %s, %s | %s |" % (kind, what, op.strip(), format(int(n), ",")))
+    rq = re.findall(r"measure qp\.random\.(float|double)/n = (\d+), .*?: (\d+) of (\d+) solved, median (\d+), "
+                    r"p90 (\d+), max (\d+) instructions; active-set changes median (\d+), max (\d+)", self)
+    if rq:
+        o += ["", "The QP on random dense problems of the planner's sizes, the recipe of `bench_qp_peers` (n variables, "
+              "n/2 equalities, n inequalities, bounds, cold setup + solve, 50 problems per size, each checked solved "
+              "at a feasible point); the host comparison with eiquadprog and DAQP is in \"The QP beside eiquadprog "
+              "and DAQP\" above:\n", "| scalar, n | solved | median | p90 | max | active-set changes, median / max |",
+              "|---|---|---|---|---|---|"]
+        for sc, n, ok, tot, med, p90, mx, itm, itx in rq:
+            o.append("| %s, %s | %s of %s | %s | %s | %s | %s / %s |" % (sc, n, ok, tot, format(int(med), ","),
+                                                                     format(int(p90), ","), format(int(mx), ","),
+                                                                     itm, itx))
     o.append("\nThe networks' multiply-adds run in ARMv7E-M kernels (`fmp/mlp/arm_kernels.hpp`). On hardware, "
              "`time_budget_us` bounds a solve's tail.")
     if failed:

@@ -19,6 +19,8 @@ void check_qp_float(Checker& c);
 void check_qp_double(Checker& c);
 void measure_qp_float(Meter& m);
 void measure_qp_double(Meter& m);
+void measure_qp_random_float(Meter& m);
+void measure_qp_random_double(Meter& m);
 #endif
 
 #if __has_include("fmp/models/return_map.hpp") && __has_include("fmp/models/failure_margin.hpp")

@@ -1,7 +1,11 @@
-// The dense QP (fmp/qp.hpp) on problems with a closed-form optimum, float and double.
+// The dense QP (fmp/qp.hpp) on problems with a closed-form optimum, float and double, and its
+// instructions per solve on random QPs of the planner's sizes.
 #include "checks.hpp"
 
 #ifdef FMP_SELFTEST_HAVE_QP
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "fmp/qp.hpp"
@@ -101,12 +105,122 @@ void measure_qp(Meter& m) {
   keep(res);
 }
 
+// Random dense QPs of the planner's sizes, on the recipe of bench_qp_peers (issue 18): n
+// variables, n/2 dense equalities, n dense inequalities C x >= d, bounds -1 <= x <= 1;
+// H = M M'/n + 0.1 I with M normal, g normal (sd 2), rows normal and consistent at a point
+// uniform in [-0.5, 0.5]^n, each inequality with a slack uniform in [0, 0.5] there.
+// splitmix64 and Box-Muller from a fixed seed: every run solves the same problems.
+struct Normal {
+  std::uint64_t state;
+  double uniform() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);  // in (0, 1)
+  }
+  double operator()() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
+};
+
+template <typename T, int N>
+void random_qp(Normal& rng, QpProblem<T, N, N / 2, N>& p) {
+  double M[N][N], xf[N];
+  for (auto& row : M)
+    for (double& v : row) v = rng() / std::sqrt(double(N));
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      double h = i == j ? 0.1 : 0.0;
+      for (int k = 0; k < N; ++k) h += M[i][k] * M[j][k];
+      p.H(i, j) = static_cast<T>(h);
+    }
+  for (int i = 0; i < N; ++i) p.g(i) = static_cast<T>(2 * rng());
+  for (double& v : xf) v = rng.uniform() - 0.5;
+  p.xl.setConstant(T(-1));
+  p.xu.setConstant(T(1));
+  for (int e = 0; e < N / 2; ++e) {
+    double b = 0;
+    for (int j = 0; j < N; ++j) {
+      const double a = rng();
+      p.A_eq(e, j) = static_cast<T>(a);
+      b += static_cast<double>(p.A_eq(e, j)) * xf[j];
+    }
+    p.b_eq(e) = static_cast<T>(b);
+  }
+  for (int c = 0; c < N; ++c) {
+    double d = 0;
+    for (int j = 0; j < N; ++j) {
+      p.C(c, j) = static_cast<T>(rng());
+      d += static_cast<double>(p.C(c, j)) * xf[j];
+    }
+    p.l(c) = static_cast<T>(d - 0.5 * rng.uniform());
+    p.u(c) = std::numeric_limits<T>::infinity();
+  }
+}
+
+// The largest violation of the problem's constraints at x.
+template <typename T, int N>
+double violation(const QpProblem<T, N, N / 2, N>& p, const Eigen::Matrix<T, N, 1>& x) {
+  double v = 0;
+  for (int e = 0; e < N / 2; ++e) v = std::max(v, std::abs(double(p.A_eq.row(e).dot(x)) - double(p.b_eq(e))));
+  for (int c = 0; c < N; ++c) v = std::max(v, double(p.l(c)) - double(p.C.row(c).dot(x)));
+  for (int i = 0; i < N; ++i) v = std::max({v, double(p.xl(i)) - double(x(i)), double(x(i)) - double(p.xu(i))});
+  return v;
+}
+
+constexpr int kRandomQps = 50;
+
+// Instructions per cold solve (setup + solve) over kRandomQps problems of size N. Each must be
+// solved at a feasible point; any other outcome is a failure of the measurement.
+template <typename T, int N>
+void measure_qp_random(Meter& m) {
+  using Solver = QpSolver<T, N, N / 2, N>;
+  static Solver solver;
+  static typename Solver::Problem problem;
+  static typename Solver::Result res;
+  static std::uint64_t counts[kRandomQps];
+  Normal rng{0x51A7E5EEDull + N};
+  int iterations[kRandomQps];
+  int solved = 0;
+  for (int k = 0; k < kRandomQps; ++k) {
+    random_qp<T, N>(rng, problem);
+    Status st = Status::numerical_failure;
+    counts[k] = m.count([&] {
+      st = solver.setup(problem, QpSettings<T>{});
+      if (st == Status::solved) st = solver.solve(res);
+    });
+    keep(res);
+    iterations[k] = res.iterations;
+    const double tol = std::numeric_limits<T>::epsilon() > 1e-10 ? 1e-3 : 1e-8;
+    if (st == Status::solved && violation<T, N>(problem, res.x) <= tol) ++solved;
+  }
+  if (solved != kRandomQps) m.fail("a random QP was not solved at a feasible point");
+  std::sort(counts, counts + kRandomQps);
+  std::sort(iterations, iterations + kRandomQps);
+  cortex_m::Line line;
+  line << "  measure " << m.name() << "/n = " << N << ", " << N / 2 << " equalities, " << N
+       << " inequalities, bounds, setup + solve: " << static_cast<unsigned>(solved) << " of "
+       << static_cast<unsigned>(kRandomQps) << " solved, median " << counts[kRandomQps / 2] << ", p90 "
+       << counts[(9 * kRandomQps) / 10] << ", max " << counts[kRandomQps - 1]
+       << (m.icount() ? " instructions" : " ticks") << "; active-set changes median "
+       << iterations[kRandomQps / 2] << ", max " << iterations[kRandomQps - 1];
+  line.flush();
+}
+
+template <typename T>
+void measure_qp_random_sizes(Meter& m) {
+  measure_qp_random<T, 14>(m);
+  measure_qp_random<T, 20>(m);
+  measure_qp_random<T, 26>(m);
+}
+
 }  // namespace
 
 void check_qp_float(Checker& c) { check_qp<float>(c); }
 void check_qp_double(Checker& c) { check_qp<double>(c); }
 void measure_qp_float(Meter& m) { measure_qp<float>(m); }
 void measure_qp_double(Meter& m) { measure_qp<double>(m); }
+void measure_qp_random_float(Meter& m) { measure_qp_random_sizes<float>(m); }
+void measure_qp_random_double(Meter& m) { measure_qp_random_sizes<double>(m); }
 
 }  // namespace fmp::selftest
 #endif

@@ -39,6 +39,8 @@ constexpr Measurement kMeasurements[] = {
 #ifdef FMP_SELFTEST_HAVE_QP
     {"qp.nw16_4.float", measure_qp_float},
     {"qp.nw16_4.double", measure_qp_double},
+    {"qp.random.float", measure_qp_random_float},
+    {"qp.random.double", measure_qp_random_double},
 #endif
 #ifdef FMP_SELFTEST_HAVE_PLANNER
     {"planner.n3.float", measure_planner_n3_float},
