@@ -3,6 +3,8 @@
 #                               all checks but the planner's
 #   cortex_m7.selftest.planner  the planner checks (fixed tasks, N = 3, 4, float, double)
 #   cortex_m7.selftest.icount   the same image under -icount: calibration + measurements
+#   cortex_m7.selftest.qp_icount_gate   the QP's counts on random QPs against qp_icount_baseline.txt
+#                               (FAILS when one grows by more than 2 %)
 #   cortex_m7.planner_image     the planner-only image (FootstepPlanner<float, 4>): its tasks
 #   cortex_m7.planner_image.icount   instructions per cold plan() / warm replan()
 #   cortex_m7.planner_image.deadline  worst overshoot of instruction budgets, 1000 tasks each
@@ -44,7 +46,20 @@ if(TARGET fmp_selftest)
             "-DREQUIRE=PASS icount.calibration.*RESULT: PASS"
             -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.icount.log -DTIMEOUT=240 -P ${_run})
   set_tests_properties(cortex_m7.selftest.icount PROPERTIES TIMEOUT 300
-    LABELS "cross;qemu;icount")
+    LABELS "cross;qemu;icount" FIXTURES_SETUP fmp_m7_selftest_icount_log)
+  # The same 2 % gate for the QP's counts on its random dense QPs (qp_icount_baseline.txt).
+  find_program(FMP_PYTHON3 python3)
+  if(FMP_PYTHON3)
+    set(_qp_gate ${FMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/icount_gate.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.icount.log
+                 ${CMAKE_CURRENT_SOURCE_DIR}/qp_icount_baseline.txt)
+    add_test(NAME cortex_m7.selftest.qp_icount_gate COMMAND ${_qp_gate})
+    string(REPLACE ";" " " _qp_gate_sh "${_qp_gate}")
+    add_test(NAME cortex_m7.selftest.qp_icount_gate_rejects_growth
+      COMMAND /bin/sh -c "${_qp_gate_sh} --scale-baseline 0.97; test $? -eq 1")
+    set_tests_properties(cortex_m7.selftest.qp_icount_gate cortex_m7.selftest.qp_icount_gate_rejects_growth
+      PROPERTIES FIXTURES_REQUIRED fmp_m7_selftest_icount_log LABELS "cross;icount;gate")
+  endif()
 endif()
 
 # fmp_m7_image_tests(NAME TARGET LABEL ICOUNT_REQUIRE): the three tests every product image has:

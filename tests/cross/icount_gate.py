@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Instruction-count regression gate for the Cortex-M7 planner image.
+"""Instruction-count regression gate for the Cortex-M7 images.
 
 Usage: icount_gate.py LOG BASELINE [--scale-baseline F]
 
-LOG is the output of the planner image under QEMU -icount (ctest
-cortex_m7.planner_image.icount). Under -icount the counts are deterministic for one binary, so
-the committed BASELINE holds them exactly. The gate fails (exit 1) when any instruction count of
-a fixed task or of the random-task summaries grows by more than 2 %, when the random tasks'
-solved count falls, or when a baseline entry is missing from the log. --scale-baseline
+LOG is the output of an image under QEMU -icount: the planner image (ctest
+cortex_m7.planner_image.icount: fixed tasks and random-task summaries) or the self-test image
+(cortex_m7.selftest.icount: the QP on random dense QPs). Under -icount the counts are
+deterministic for one binary, so the committed BASELINE holds them exactly. The gate fails
+(exit 1) when any instruction count grows by more than 2 %, when a solved count (random plans,
+random QPs) falls, or when a baseline entry is missing from the log. --scale-baseline
 multiplies the baseline's instruction counts (a test of the gate itself). Exit 2: unreadable or
 malformed input, with the file and line.
 """
@@ -18,6 +19,9 @@ GROWTH = 0.02
 FIXED = re.compile(r"measure planner\.n4\.float/(plan|replan) \((?:cold|warm)\), task (\d+): (\d+) instructions")
 RANDOM = re.compile(r"measure planner\.n4\.float/random tasks, (plan|replan) \((?:cold|warm)\)(?:, ([a-z ]+?))?"
                     r"(?: \([^)]*\))?(?: from [^:]*)?: (\d+) solves, median (\d+), p90 (\d+), max (\d+) instructions")
+
+RANDOM_QP = re.compile(r"measure qp\.random\.(float|double)/n = (\d+), .*?: (\d+) of \d+ solved, median (\d+), "
+                       r"p90 (\d+), max (\d+) instructions")
 
 
 def fail_input(msg):
@@ -43,8 +47,15 @@ def parse_log(path):
             counts[key + ".solves"] = int(m.group(3))
             for name, value in zip(("median", "p90", "max"), m.group(4, 5, 6)):
                 counts["%s.%s" % (key, name)] = int(value)
+            continue
+        m = RANDOM_QP.search(line)
+        if m:
+            key = "qp.random.%s.n%s" % (m.group(1), m.group(2))
+            counts[key + ".solves"] = int(m.group(3))
+            for name, value in zip(("median", "p90", "max"), m.group(4, 5, 6)):
+                counts["%s.%s" % (key, name)] = int(value)
     if not counts:
-        fail_input("%s: no instruction counts in the log (was it an -icount run of the planner image?)" % path)
+        fail_input("%s: no instruction counts in the log (was it an -icount run of an fmp image?)" % path)
     return counts
 
 
@@ -92,7 +103,7 @@ def main(argv):
         n = now[key]
         if key.endswith(".solves"):
             verdict = ""
-            if key == "random.plan.solved.solves" and n < b:
+            if (key == "random.plan.solved.solves" or key.startswith("qp.")) and n < b:
                 verdict = "FEWER SOLVED"
                 bad.append("%s: %d solved plans, baseline %d" % (key, n, b))
             print("%-40s %10d  baseline %10d  %s" % (key, n, b, verdict))
