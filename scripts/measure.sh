@@ -679,11 +679,14 @@ def sec_table1(d):
           " / ".join("%+.1f" % (c["valid_pct"] - c["paper"]["valid_pct"]) for c in mc)]
     if any("closed_loop" in c for c in cells.values()):
         o += ["", "Closed loop, same run: each task executed hop by hop in the true simulator with a shrinking "
-              "horizon (plan N − k hops from the true apex at hop k, execute the first action; when a replan "
-              "fails, the next action of the last plan that solved, as the planner node does). Reached = within "
-              "|Δy| ≤ 0.01, |Δẋ| ≤ 0.02 by hop N (+2 hops at horizon 1).\n",
-              "| cell | reached % | fell % | gave up % | missed % | open-loop valid % | previous-plan hops |",
-              "|---|---|---|---|---|---|---|"]
+              "horizon (plan N − k hops from the true apex at hop k, execute the first action). When a replan "
+              "fails under way, the hop does what the planner node does: the next action of the last plan that "
+              "solved if its learned margin at the true apex is at least ε (the node's `fallback_epsilon`) and its "
+              "predicted apex stays in the box, else the node's max-margin action; the no-margin cells take the "
+              "last plan's action unchecked. Reached = within |Δy| ≤ 0.01, |Δẋ| ≤ 0.02 by hop N (+2 hops at "
+              "horizon 1).\n",
+              "| cell | reached % | fell % | gave up % | missed % | open-loop valid % | previous-plan hops | max-margin hops |",
+              "|---|---|---|---|---|---|---|---|"]
         for margin in (True, False):
             for n, ob in CELLS:
                 c = cells[(n, ob, margin)]
@@ -691,9 +694,10 @@ def sec_table1(d):
                 if not L:
                     continue
                 k = max(L["tasks"], 1)
-                o.append("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %d |" %
+                o.append("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %d |" %
                          (short(n, ob, margin), 100.0 * L["reached"] / k, 100.0 * L["fell"] / k,
-                          100.0 * L["gave_up"] / k, 100.0 * L["missed"] / k, c["valid_pct"], L["previous_plan_hops"]))
+                          100.0 * L["gave_up"] / k, 100.0 * L["missed"] / k, c["valid_pct"], L["previous_plan_hops"],
+                          L.get("max_margin_hops", 0)))
     if any("ground_truth" in c for c in cells.values()):
         feas = {}
         for n in (3, 4):

@@ -1,7 +1,7 @@
 // evaluate: the planning evaluation of spec §7 (paper Table I) with the true simulator as judge.
 //   evaluate [--tasks T] [--seed S] [--solver sqp|ipopt|both] [--epsilon E] [--threads K]
 //            [--out DIR] [--plot on|off] [--ipopt-max-cpu SECONDS] [--closed-loop on|off]
-//            [--ground-truth on|off] [--goal-tolerance DY,DXD] [--quiet]
+//            [--ground-truth on|off] [--goal-tolerance DY,DXD] [--fallback-epsilon E] [--quiet]
 // Writes DIR/table1.md, DIR/tasks.csv, DIR/summary.json and DIR/fig5.png; prints the tables and
 // per-cell solve times (mean, median, 99th percentile). --closed-loop also executes every task
 // hop by hop with a shrinking horizon; --ground-truth decides every task with the simulator
@@ -24,17 +24,21 @@ const char* kUsage =
     "                [--epsilon E (planner default)] [--threads K (2; processes with Ipopt)] [--out DIR (eval)]\n"
     "                [--plot on|off (on)] [--ipopt-max-cpu SECONDS (Ipopt default)] [--ipopt-print-level L]\n"
     "                [--closed-loop on|off (on)] [--ground-truth on|off (on)]\n"
-    "                [--goal-tolerance DY,DXD (none: exact goals)] [--robot FILE] [--quiet]\n"
+    "                [--goal-tolerance DY,DXD (none: exact goals)] [--fallback-epsilon E (epsilon)]\n"
+    "                [--robot FILE] [--quiet]\n"
     "Table I: every planner variant on the same seeded tasks, each plan judged by the true simulator.\n"
     "--robot FILE: the robot description; it must be the one this build's models were trained for\n"
-    "(default: the paper's, robots/aslip-paper.json).\n";
+    "(default: the paper's, robots/aslip-paper.json).\n"
+    "--fallback-epsilon E: in the closed loop, a failed replan executes the last plan's next action\n"
+    "only if its learned margin at the true apex is >= E (the planner node's fallback_epsilon),\n"
+    "else the node's max-margin action.\n";
 }
 
 int main(int argc, char** argv) {
   return host::run_tool("evaluate", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"tasks", "seed", "solver", "epsilon", "threads", "out", "plot", "ipopt-max-cpu", "ipopt-print-level",
-                     "closed-loop", "ground-truth", "goal-tolerance", "robot"},
+                     "closed-loop", "ground-truth", "goal-tolerance", "fallback-epsilon", "robot"},
                     {"quiet"});
     eval::EvalConfig cfg;
     cfg.robot = robot::nondimensional(host::robot_option(args, models::FailureMarginModel::robot));
@@ -42,6 +46,9 @@ int main(int argc, char** argv) {
     cfg.seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, 0x7fffffffffffffffL));
     cfg.epsilon = args.number("epsilon", cfg.epsilon);
     if (!(cfg.epsilon >= -1 && cfg.epsilon <= 1)) throw host::UsageError("--epsilon must be within [-1, 1]");
+    cfg.fallback_epsilon = args.number("fallback-epsilon", cfg.epsilon);
+    if (!(cfg.fallback_epsilon >= -1 && cfg.fallback_epsilon <= 1))
+      throw host::UsageError("--fallback-epsilon must be within [-1, 1]");
     cfg.threads = static_cast<unsigned>(args.integer("threads", 2, 0, 256));
     const std::array<double, 2> goal_tolerance = args.goal_tolerance();
     for (auto& c : cfg.cells) {

@@ -104,6 +104,7 @@ struct ClosedLoop {
   LoopOutcome outcome = LoopOutcome::not_run;
   int hops = 0;  // hops executed
   int previous_plan_hops = 0;  // hops that executed the last solved plan's next action (replan failed)
+  int max_margin_hops = 0;     // hops that executed the node's max-margin fallback (margin cells)
   sim::StepStatus fall_status = sim::StepStatus::valid;
   double y = std::numeric_limits<double>::quiet_NaN();  // the last apex reached
   double xd = std::numeric_limits<double>::quiet_NaN();
@@ -113,10 +114,15 @@ struct ClosedLoop {
 // Executes a task closed loop with the firmware SQP: at hop k (k = 0..N-1) it plans N - k hops
 // from the true apex, executes the first action in the simulator, and repeats; the goal is due
 // at hop N, then up to kClosedLoopExtraHops hops at horizon 1 follow while it is not reached.
-// When a replan fails, the hop executes the next action of the last plan that solved, as the
-// planner node's previous_plan fallback does; without one left the task is given up.
+// When a replan fails under way, the hop does what the planner node does (fmp/node.hpp): the
+// next action of the last plan that solved if its learned margin at the true apex is >= epsilon
+// and its predicted apex stays in the box, else the action of greatest margin. A first plan
+// that fails gives the task up. The no-margin cells have no margin to check with: they take the
+// last plan's next action unchecked, and give up without one. fallback_epsilon is that check's
+// threshold (the node's NodeConfig::fallback_epsilon); NaN: epsilon, the node's default.
 ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon,
-                           const robot::Model& robot = robot::builtin_model());
+                           const robot::Model& robot = robot::builtin_model(),
+                           double fallback_epsilon = std::numeric_limits<double>::quiet_NaN());
 
 // Why a truly feasible task has no valid plan (the ground truth's witness W tells them apart):
 //   margin      the learned margin rules W out: M(s_n, a_n) < epsilon at a true state of W
@@ -159,6 +165,7 @@ struct CellStats {
   // Closed loop (tasks where it ran): outcomes.
   int loop_run = 0, loop_reached = 0, loop_missed = 0, loop_fell = 0, loop_gave_up = 0;
   int loop_previous_plan_hops = 0;
+  int loop_max_margin_hops = 0;
   // Against the ground truth (tasks where it ran): feasible tasks, and what became of them.
   int truth_run = 0, truly_feasible = 0, valid_and_feasible = 0, reached_and_feasible = 0;
   int lost_margin = 0, lost_return_map = 0, lost_local = 0, lost_invalid = 0;

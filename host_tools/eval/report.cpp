@@ -61,18 +61,23 @@ std::string closed_loop_markdown(const EvalRun& run) {
         "first action, replan. The goal is due at hop N (up to "
      << kClosedLoopExtraHops << " more hops at horizon 1 if missed); reached = within |dy| <= "
      << run.config.robot.goal_tolerance_y << ", |dxd| <= " << run.config.robot.goal_tolerance_xd
-     << "; gave up = declared infeasible before hop N with no planned action left; fell = a hop failed in the "
-        "simulator. A replan that fails executes the next action of the last plan that solved (the planner "
-        "node's previous_plan fallback): hops doing so are counted.\n\n";
-  os << "| cell | reached % | fell % | gave up % | missed % | open-loop valid % | previous-plan hops |\n"
-        "|---|---|---|---|---|---|---|\n";
+     << "; gave up = declared infeasible with no action left to execute (margin cells: the first plan only); "
+        "fell = a hop failed in the "
+        "simulator. A replan that fails under way does what the planner node does: it executes the next action "
+        "of the last plan that solved if that action's learned margin at the true apex is at least "
+     << (std::isnan(run.config.fallback_epsilon) ? run.config.epsilon : run.config.fallback_epsilon)
+     << " (the node's fallback_epsilon) and "
+        "its predicted apex stays in the box, else the node's max-margin action (margin cells; the no-margin "
+        "cells take the last plan's action unchecked). Hops of each kind are counted.\n\n";
+  os << "| cell | reached % | fell % | gave up % | missed % | open-loop valid % | previous-plan hops | max-margin hops |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const CellStats& st : run.stats(std::size_t(si))) {
     const double n = st.loop_run > 0 ? st.loop_run : 1;
     const double tasks = st.tasks > 0 ? st.tasks : 1;
     os << "| " << cell_name(st.cell) << " | " << fmt("%.1f", 100.0 * st.loop_reached / n) << " | "
        << fmt("%.1f", 100.0 * st.loop_fell / n) << " | " << fmt("%.1f", 100.0 * st.loop_gave_up / n) << " | "
        << fmt("%.1f", 100.0 * st.loop_missed / n) << " | " << fmt("%.1f", 100.0 * st.valid / tasks) << " | "
-       << st.loop_previous_plan_hops << " |\n";
+       << st.loop_previous_plan_hops << " | " << st.loop_max_margin_hops << " |\n";
   }
   return os.str();
 }
@@ -155,7 +160,7 @@ void write_tasks_csv(const EvalRun& run, const std::string& path) {
   std::ofstream f = open_out(path);
   f << "task,y0,xd0,yg,xdg,cell,horizon,objective,margin,solver,status,solver_status,outcome,pair_fail_step,"
        "pair_fail_status,replay,replay_fail_step,replay_fail_status,replay_y,replay_xd,goal_error,iterations,"
-       "solve_us,min_margin,max_violation,objective_value,loop_outcome,loop_hops,loop_previous_plan_hops,loop_fall_status,loop_y,loop_xd,truth,loss\n";
+       "solve_us,min_margin,max_violation,objective_value,loop_outcome,loop_hops,loop_previous_plan_hops,loop_max_margin_hops,loop_fall_status,loop_y,loop_xd,truth,loss\n";
   for (std::size_t t = 0; t < run.tasks.size(); ++t) {
     const Task& k = run.tasks[t];
     for (std::size_t c = 0; c < run.config.cells.size(); ++c) {
@@ -178,6 +183,7 @@ void write_tasks_csv(const EvalRun& run, const std::string& path) {
         const bool ran = r.loop.outcome != LoopOutcome::not_run;
         f << to_string(r.loop.outcome) << ',' << (ran ? std::to_string(r.loop.hops) : "") << ','
           << (ran ? std::to_string(r.loop.previous_plan_hops) : "") << ','
+          << (ran ? std::to_string(r.loop.max_margin_hops) : "") << ','
           << (r.loop.outcome == LoopOutcome::fell ? sim::to_string(r.loop.fall_status) : "") << ','
           << (ran ? fmt("%.9g", r.loop.y) : "") << ',' << (ran ? fmt("%.9g", r.loop.xd) : "") << ',';
         const feasibility::Result* truth = run.truth_of(t, cell.horizon);
@@ -193,6 +199,7 @@ void write_summary_json(const EvalRun& run, const std::string& path) {
   j["tasks"] = run.tasks.size();
   j["seed"] = run.config.seed;
   j["epsilon"] = run.config.epsilon;
+  j["fallback_epsilon"] = std::isnan(run.config.fallback_epsilon) ? run.config.epsilon : run.config.fallback_epsilon;
   // GoalMode::box planners (the SQP's cells): [dy, dxd]; [0, 0] is the exact goal.
   const Cell first = run.config.cells.empty() ? Cell{} : run.config.cells.front();
   j["goal_tolerance"] = {first.goal_tolerance_y, first.goal_tolerance_xd};
@@ -230,6 +237,7 @@ void write_summary_json(const EvalRun& run, const std::string& path) {
         c["closed_loop"] = {{"tasks", st.loop_run},    {"reached", st.loop_reached}, {"missed", st.loop_missed},
                             {"fell", st.loop_fell},    {"gave_up", st.loop_gave_up},
                             {"previous_plan_hops", st.loop_previous_plan_hops},
+                            {"max_margin_hops", st.loop_max_margin_hops},
                             {"reached_pct", 100.0 * st.loop_reached / st.loop_run}};
       if (st.truth_run > 0)
         c["ground_truth"] = {{"tasks", st.truth_run},

@@ -18,7 +18,7 @@
 namespace fmp::eval {
 
 Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
-                       const robot::Model& robot, bool closed_loop) {
+                       const robot::Model& robot, bool closed_loop, double fallback_epsilon) {
   const PlannerSettings<double> settings = cell_settings(c, epsilon);
   Result r;
   if (s == SolverKind::sqp) {
@@ -32,7 +32,7 @@ Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilo
     r.solve_us = p.solve_us;
   }
   r.judgement = judge(r.plan, r.plan.status == Status::solved, t.yg, t.xdg, robot);
-  if (closed_loop && s == SolverKind::sqp) r.loop = run_closed_loop(t, c, epsilon, robot);
+  if (closed_loop && s == SolverKind::sqp) r.loop = run_closed_loop(t, c, epsilon, robot, fallback_epsilon);
   return r;
 }
 
@@ -116,7 +116,7 @@ void write_result(Writer& w, const Result& r) {
   w.put(j.replay_fail_step); w.put(j.replay_fail_status); w.put(j.replay_y); w.put(j.replay_xd);
   w.put(j.goal_error);
   w.put(r.solve_us);
-  w.put(r.loop.outcome); w.put(r.loop.hops); w.put(r.loop.previous_plan_hops); w.put(r.loop.fall_status); w.put(r.loop.y); w.put(r.loop.xd);
+  w.put(r.loop.outcome); w.put(r.loop.hops); w.put(r.loop.previous_plan_hops); w.put(r.loop.max_margin_hops); w.put(r.loop.fall_status); w.put(r.loop.y); w.put(r.loop.xd);
   w.vec(r.loop.alpha); w.vec(r.loop.dL);
 }
 
@@ -132,7 +132,7 @@ void read_result(Reader& rd, Result& r) {
   rd.get(j.replay_fail_step); rd.get(j.replay_fail_status); rd.get(j.replay_y); rd.get(j.replay_xd);
   rd.get(j.goal_error);
   rd.get(r.solve_us);
-  rd.get(r.loop.outcome); rd.get(r.loop.hops); rd.get(r.loop.previous_plan_hops); rd.get(r.loop.fall_status); rd.get(r.loop.y); rd.get(r.loop.xd);
+  rd.get(r.loop.outcome); rd.get(r.loop.hops); rd.get(r.loop.previous_plan_hops); rd.get(r.loop.max_margin_hops); rd.get(r.loop.fall_status); rd.get(r.loop.y); rd.get(r.loop.xd);
   rd.vec(r.loop.alpha); rd.vec(r.loop.dL);
 }
 
@@ -141,7 +141,7 @@ void solve_task(EvalRun& run, const EvalConfig& config, const std::vector<Task>&
     for (std::size_t s = 0; s < config.solvers.size(); ++s)
       run.results[run.index(t, c, s)] =
           solve_and_judge(tasks[t], config.cells[c], config.solvers[s], config.epsilon, config.ipopt, config.robot,
-                          config.closed_loop);
+                          config.closed_loop, config.fallback_epsilon);
 }
 
 // Ipopt 3.11's MUMPS is not thread-safe, so with Ipopt the workers are processes: worker k

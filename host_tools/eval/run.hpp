@@ -21,6 +21,8 @@ struct EvalConfig {
   IpoptOptions ipopt{};
   std::vector<Cell> cells = table1_cells();
   bool closed_loop = true;  // also run every task closed loop (SQP only; run_closed_loop)
+  // The closed loop's check of a previous plan's action (run_closed_loop); NaN: epsilon.
+  double fallback_epsilon = std::numeric_limits<double>::quiet_NaN();
   bool ground_truth = true;  // decide every task's feasibility with the simulator alone
   feasibility::Settings feasibility{};  // its robot is replaced by `robot` when the run starts
   // The robot: tasks are drawn from its state box, plans judged by its simulator and goal
@@ -33,7 +35,8 @@ struct EvalConfig {
 // Solves one task in one cell with one solver and judges the plan.
 // With `closed_loop` (SQP only) the task is also run closed loop (run_closed_loop).
 Result solve_and_judge(const Task& t, const Cell& c, SolverKind s, double epsilon, const IpoptOptions& ipopt,
-                       const robot::Model& robot = robot::builtin_model(), bool closed_loop = false);
+                       const robot::Model& robot = robot::builtin_model(), bool closed_loop = false,
+                       double fallback_epsilon = std::numeric_limits<double>::quiet_NaN());
 
 struct EvalRun {
   EvalConfig config;

@@ -13,6 +13,9 @@
 #include "eval/eval.hpp"
 #include "eval/ipopt_planner.hpp"
 #include "eval/run.hpp"
+#include "fmp/models/failure_margin.hpp"
+#include "fmp/node.hpp"
+#include "planning/planning.hpp"
 
 using namespace fmp;
 using namespace fmp::eval;
@@ -225,6 +228,53 @@ TEST_CASE("closed loop: without margins the hopper can fall, with them it does n
   const ClosedLoop margin = run_closed_loop(t, {3, PlannerObjective::none, true}, 0.01);
   CHECK(margin.outcome != LoopOutcome::fell);
   check_loop_replays(t, margin);
+}
+
+TEST_CASE("closed loop: a failed replan falls back as the planner node does", "[eval][loop]") {
+  // Table I tasks (seed 1) where a replan failed and the last plan's next action, executed
+  // unchecked, slipped at the last hop (403: N3, no objective) or hit the ground at touchdown
+  // (656: N3, state objective). The node executes that action only if its learned margin at
+  // the true apex is >= epsilon, else its max-margin action.
+  const struct {
+    Task task;
+    Cell cell;
+  } cases[] = {
+      {{403, 0.95707308339044161, -0.98344800762866691, 0.93524093970167999, -0.04201662056249833},
+       {3, PlannerObjective::none, true}},
+      {{656, 0.97120773856709552, -0.25931407051770594, 0.98824792996336797, -0.38258864751991362},
+       {3, PlannerObjective::state, true}},
+  };
+  static PlannerNode<double, 4> node;  // its max-margin search, the reference for the fallback hops
+  const Mlp<double, models::FailureMarginModel> margin;
+  const double eps = 0.01;
+  for (const auto& c : cases) {
+    CAPTURE(c.task.id);
+    const ClosedLoop loop = run_closed_loop(c.task, c.cell, eps);
+    CHECK(loop.outcome != LoopOutcome::fell);
+    CHECK(loop.previous_plan_hops + loop.max_margin_hops >= 1);  // the fallback was needed
+    check_loop_replays(c.task, loop);
+    // Every executed action that no plan of this loop made at its apex is either a previous
+    // plan's action with margin >= eps at the true apex or the node's max-margin action.
+    int fallback_hops = 0;
+    double y = c.task.y0, xd = c.task.xd0;
+    for (int k = 0; k < loop.hops; ++k) {
+      const Eigen::Vector2d s(y, xd), a(loop.alpha[std::size_t(k)], loop.dL[std::size_t(k)]);
+      const int left = k >= c.cell.horizon ? 1 : c.cell.horizon - k;
+      const host::PlanRecord replan =
+          host::plan_task<double>(left, cell_settings(c.cell, eps), y, xd, c.task.yg, c.task.xdg);
+      if (replan.status != Status::solved) {
+        ++fallback_hops;
+        Eigen::Matrix<double, 1, 1> m;
+        REQUIRE(margin.evaluate(Eigen::Vector4d(y, xd, a(0), a(1)), m) == Status::solved);
+        const bool max_margin = (a - node.max_margin_action(s)).cwiseAbs().maxCoeff() == 0.0;
+        CHECK((m(0) >= eps || max_margin));
+      }
+      const sim::StepResult r = sim::step({}, y, xd, a(0), a(1));
+      y = r.y1;
+      xd = r.xd1;
+    }
+    CHECK(fallback_hops == loop.previous_plan_hops + loop.max_margin_hops);
+  }
 }
 
 TEST_CASE("closed loop: outcomes add up, and it runs only when asked", "[eval][loop]") {
