@@ -17,6 +17,22 @@
 #   cortex_m7.node_image.icount instructions per answered frame, the fallback search
 #   cortex_m7.node_image.size   its size report against the flash and RAM budgets
 #   cortex_m7.no_heap.*         the no-heap link check: clean code links, allocations don't
+# fmp_icount_gate(NAME LOG BASELINE FIXTURE LABELS): no count in the -icount run's LOG may
+# grow by more than 2 % over the committed BASELINE (icount_gate.py; deterministic under
+# -icount); NAME_rejects_growth shows the gate failing (exit 1) against the baseline x 0.97.
+find_program(FMP_PYTHON3 python3)
+function(fmp_icount_gate name log baseline fixture labels)
+  if(NOT FMP_PYTHON3)
+    return()
+  endif()
+  set(_gate ${FMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/icount_gate.py ${CMAKE_CURRENT_BINARY_DIR}/${log}
+            ${CMAKE_CURRENT_SOURCE_DIR}/${baseline})
+  add_test(NAME ${name} COMMAND ${_gate})
+  string(REPLACE ";" " " _gate_sh "${_gate}")
+  add_test(NAME ${name}_rejects_growth COMMAND /bin/sh -c "${_gate_sh} --scale-baseline 0.97; test $? -eq 1")
+  set_tests_properties(${name} ${name}_rejects_growth PROPERTIES FIXTURES_REQUIRED ${fixture} LABELS "${labels}")
+endfunction()
+
 set(FMP_QEMU_SYSTEM_ARM qemu-system-arm CACHE STRING "qemu-system-arm for the bare-metal tests")
 set(FMP_ICOUNT_SHIFT 3 CACHE STRING "QEMU -icount shift for instruction counts (2^S ns/insn)")
 set(_qemu ${FMP_QEMU_SYSTEM_ARM} -M mps2-an500 -nographic -monitor none -serial none)
@@ -48,18 +64,8 @@ if(TARGET fmp_selftest)
   set_tests_properties(cortex_m7.selftest.icount PROPERTIES TIMEOUT 300
     LABELS "cross;qemu;icount" FIXTURES_SETUP fmp_m7_selftest_icount_log)
   # The same 2 % gate for the QP's counts on its random dense QPs (qp_icount_baseline.txt).
-  find_program(FMP_PYTHON3 python3)
-  if(FMP_PYTHON3)
-    set(_qp_gate ${FMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/icount_gate.py
-                 ${CMAKE_CURRENT_BINARY_DIR}/fmp_selftest.icount.log
-                 ${CMAKE_CURRENT_SOURCE_DIR}/qp_icount_baseline.txt)
-    add_test(NAME cortex_m7.selftest.qp_icount_gate COMMAND ${_qp_gate})
-    string(REPLACE ";" " " _qp_gate_sh "${_qp_gate}")
-    add_test(NAME cortex_m7.selftest.qp_icount_gate_rejects_growth
-      COMMAND /bin/sh -c "${_qp_gate_sh} --scale-baseline 0.97; test $? -eq 1")
-    set_tests_properties(cortex_m7.selftest.qp_icount_gate cortex_m7.selftest.qp_icount_gate_rejects_growth
-      PROPERTIES FIXTURES_REQUIRED fmp_m7_selftest_icount_log LABELS "cross;icount;gate")
-  endif()
+  fmp_icount_gate(cortex_m7.selftest.qp_icount_gate fmp_selftest.icount.log qp_icount_baseline.txt
+                  fmp_m7_selftest_icount_log "cross;icount;gate")
 endif()
 
 # fmp_m7_image_tests(NAME TARGET LABEL ICOUNT_REQUIRE): the three tests every product image has:
@@ -107,21 +113,9 @@ if(TARGET fmp_planner_image)
             -DLOG=${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.deadline.log -DTIMEOUT=540 -P ${_run})
   set_tests_properties(cortex_m7.planner_image.deadline PROPERTIES TIMEOUT 600
     LABELS "cross;qemu;icount;planner")
-  # The instruction-count gate: no count of the icount run may grow by more than 2 % over the
-  # committed baseline (deterministic under -icount); a second run shows the gate failing
-  # (exit 1) against the baseline scaled by 0.97.
-  find_program(FMP_PYTHON3 python3)
-  if(FMP_PYTHON3)
-    set(_gate ${FMP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/icount_gate.py
-              ${CMAKE_CURRENT_BINARY_DIR}/fmp_planner_image.icount.log
-              ${CMAKE_CURRENT_SOURCE_DIR}/planner_icount_baseline.txt)
-    add_test(NAME cortex_m7.planner_image.icount_gate COMMAND ${_gate})
-    string(REPLACE ";" " " _gate_sh "${_gate}")
-    add_test(NAME cortex_m7.planner_image.icount_gate_rejects_growth
-      COMMAND /bin/sh -c "${_gate_sh} --scale-baseline 0.97; test $? -eq 1")
-    set_tests_properties(cortex_m7.planner_image.icount_gate cortex_m7.planner_image.icount_gate_rejects_growth
-      PROPERTIES FIXTURES_REQUIRED fmp_m7_icount_log LABELS "cross;icount;gate;planner")
-  endif()
+  # The instruction-count gate on the planner image's counts.
+  fmp_icount_gate(cortex_m7.planner_image.icount_gate fmp_planner_image.icount.log planner_icount_baseline.txt
+                  fmp_m7_icount_log "cross;icount;gate;planner")
 endif()
 
 if(TARGET fmp_node_image)

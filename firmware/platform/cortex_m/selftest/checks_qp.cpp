@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "fmp/qp.hpp"
+#include "splitmix.hpp"
 
 namespace fmp::selftest {
 namespace {
@@ -109,38 +110,26 @@ void measure_qp(Meter& m) {
 // variables, n/2 dense equalities, n dense inequalities C x >= d, bounds -1 <= x <= 1;
 // H = M M'/n + 0.1 I with M normal, g normal (sd 2), rows normal and consistent at a point
 // uniform in [-0.5, 0.5]^n, each inequality with a slack uniform in [0, 0.5] there.
-// splitmix64 and Box-Muller from a fixed seed: every run solves the same problems.
-struct Normal {
-  std::uint64_t state;
-  double uniform() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 0.5) * (1.0 / 9007199254740992.0);  // in (0, 1)
-  }
-  double operator()() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform()); }
-};
-
+// splitmix64 and Box-Muller from a fixed seed (splitmix.hpp): every run solves the same problems.
 template <typename T, int N>
-void random_qp(Normal& rng, QpProblem<T, N, N / 2, N>& p) {
+void random_qp(std::uint64_t& rng, QpProblem<T, N, N / 2, N>& p) {
   double M[N][N], xf[N];
   for (auto& row : M)
-    for (double& v : row) v = rng() / std::sqrt(double(N));
+    for (double& v : row) v = splitmix_normal(rng) / std::sqrt(double(N));
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) {
       double h = i == j ? 0.1 : 0.0;
       for (int k = 0; k < N; ++k) h += M[i][k] * M[j][k];
       p.H(i, j) = static_cast<T>(h);
     }
-  for (int i = 0; i < N; ++i) p.g(i) = static_cast<T>(2 * rng());
-  for (double& v : xf) v = rng.uniform() - 0.5;
+  for (int i = 0; i < N; ++i) p.g(i) = static_cast<T>(2 * splitmix_normal(rng));
+  for (double& v : xf) v = splitmix_uniform(rng) - 0.5;
   p.xl.setConstant(T(-1));
   p.xu.setConstant(T(1));
   for (int e = 0; e < N / 2; ++e) {
     double b = 0;
     for (int j = 0; j < N; ++j) {
-      const double a = rng();
+      const double a = splitmix_normal(rng);
       p.A_eq(e, j) = static_cast<T>(a);
       b += static_cast<double>(p.A_eq(e, j)) * xf[j];
     }
@@ -149,10 +138,10 @@ void random_qp(Normal& rng, QpProblem<T, N, N / 2, N>& p) {
   for (int c = 0; c < N; ++c) {
     double d = 0;
     for (int j = 0; j < N; ++j) {
-      p.C(c, j) = static_cast<T>(rng());
+      p.C(c, j) = static_cast<T>(splitmix_normal(rng));
       d += static_cast<double>(p.C(c, j)) * xf[j];
     }
-    p.l(c) = static_cast<T>(d - 0.5 * rng.uniform());
+    p.l(c) = static_cast<T>(d - 0.5 * splitmix_uniform(rng));
     p.u(c) = std::numeric_limits<T>::infinity();
   }
 }
@@ -178,7 +167,7 @@ void measure_qp_random(Meter& m) {
   static typename Solver::Problem problem;
   static typename Solver::Result res;
   static std::uint64_t counts[kRandomQps];
-  Normal rng{0x51A7E5EEDull + N};
+  std::uint64_t rng = 0x51A7E5EEDull + N;
   int iterations[kRandomQps];
   int solved = 0;
   for (int k = 0; k < kRandomQps; ++k) {

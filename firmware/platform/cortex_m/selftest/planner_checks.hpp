@@ -5,6 +5,7 @@
 // whether it shows in .bss or in the stack high-water mark).
 #pragma once
 #include "selftest.hpp"
+#include "splitmix.hpp"
 
 #if __has_include("fmp/footstep_planner.hpp")
 #include <cmath>
@@ -130,14 +131,6 @@ void measure_planner(Meter& m, FootstepPlanner<T, N>& planner, int tasks = 1,
 // percentile and maximum of each, and how many are within `target`. Sorting needs the counts
 // in memory: at most kMaxRandomTasks tasks (static storage, no heap).
 inline constexpr int kMaxRandomTasks = 256;  // issue 18 measures its tails over >= 256
-
-inline double splitmix_uniform(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-}
 
 // The random tasks' stream: every run, and every measurement, draws the same tasks.
 inline constexpr std::uint64_t kRandomTaskSeed = 0x5EED0007ull;
