@@ -3,7 +3,9 @@
 //                [--budget-us B] [--deadline-us D] [--missing-timeout-ms M]
 //                [--heartbeat-ms H] [--max-iter K] [--precision double|float]
 //                [--duration-s S] [--no-exit-on-stop] [--no-filter] [--summary FILE]
-//                [--clock wall|plant]
+//                [--clock wall|plant] [--goal-tolerance DY,DXD]
+// --goal-tolerance: a goal-box node (fmp::GoalMode::box, double only): each plan aims at the
+// exact goal first and, when that is declared infeasible, at an end within goal +- (DY, DXD).
 // Poll loop with bounded waits (<= 5 ms), every frame handed to the node with its reception
 // time, the outbox drained after each call.
 // Clocks: `wall` (default) is CLOCK_MONOTONIC. `plant` is the lockstep bus time: the node's
@@ -95,9 +97,10 @@ void print_counters(const NodeCounters& c, std::FILE* out, std::uint64_t sends, 
                (unsigned long long)send_fail, (unsigned long long)bus_errors, kernel_drops);
 }
 
-template <typename Scalar, int N>
+template <typename Scalar, int N, GoalMode Goal = GoalMode::exact>
 int run(const NodeConfig<Scalar>& cfg, const Options& o) {
-  static PlannerNode<Scalar, N> node;  // static storage: the node is large and lives for the run
+  // Static storage: the node is large and lives for the run.
+  static PlannerNode<Scalar, N, models::ReturnMapModel, models::FailureMarginModel, Goal> node;
   if (node.setup(cfg) != Status::solved) {
     std::fprintf(stderr, "planner_node: invalid settings\n");
     return host::kExitUsage;
@@ -196,14 +199,14 @@ int run(const NodeConfig<Scalar>& cfg, const Options& o) {
                       "\"foreign\": %u, \"unexpected\": %u, \"stopped\": %u, \"goal_horizon_refused\": %u, \"heartbeats\": %u, "
                       "\"outbox_overflow\": %u, \"sent\": %llu, \"send_failures\": %llu, \"bus_errors\": %llu, "
                       "\"kernel_drops\": %u, \"clock\": \"%s\", \"max_solve_us\": %llu, \"interface_down\": %llu, "
-                      "\"sends_while_down\": %llu, \"clock_steps\": %u, \"anytime\": %u}\n",
+                      "\"sends_while_down\": %llu, \"clock_steps\": %u, \"anytime\": %u, \"goal_box\": %u}\n",
                    c.answered, c.plans, c.cold_starts, c.warm_starts, c.fallbacks(), c.fallback_source[1],
                    c.fallback_source[2], c.fallback_source[3], c.rx_errors(), c.foreign, c.unexpected, c.stopped,
                    c.goal_horizon_refused,
                    c.heartbeats, c.outbox_overflow, (unsigned long long)sends, (unsigned long long)send_fail,
                    (unsigned long long)bus_errors, bus.rx_dropped(), o.plant_clock ? "plant" : "wall",
                    (unsigned long long)c.solve_us_max, (unsigned long long)iface_down,
-                   (unsigned long long)send_iface_down, c.clock_steps, c.anytime);
+                   (unsigned long long)send_iface_down, c.clock_steps, c.anytime, c.goal_box);
       std::fclose(f);
     }
   }
@@ -227,8 +230,17 @@ int run_scalar(const host::Args& args, const Options& o) {
     if (args.has("heartbeat-ms")) throw host::UsageError("--heartbeat-ms does not apply to --clock plant");
     cfg.heartbeat_period_us = 1;  // one heartbeat per advance of the bus time: the acknowledgement
   }
+  const std::array<double, 2> goal_tolerance = args.goal_tolerance();
+  const bool goal_box = goal_tolerance[0] > 0;
+  if (goal_box && sizeof(Scalar) < sizeof(double))
+    throw host::UsageError("--goal-tolerance: the goal-box node is double only (no --precision float)");
+  cfg.planner.goal_tolerance_y = Scalar(goal_tolerance[0]);
+  cfg.planner.goal_tolerance_xd = Scalar(goal_tolerance[1]);
   if (validate(cfg) != Status::solved) throw host::UsageError("invalid settings (is --epsilon within [-1, 1]?)");
   const int h = static_cast<int>(args.integer("horizon", 4, 3, 4));
+  if constexpr (sizeof(Scalar) >= sizeof(double)) {
+    if (goal_box) return h == 3 ? run<Scalar, 3, GoalMode::box>(cfg, o) : run<Scalar, 4, GoalMode::box>(cfg, o);
+  }
   return h == 3 ? run<Scalar, 3>(cfg, o) : run<Scalar, 4>(cfg, o);
 }
 
@@ -239,10 +251,12 @@ const char* kUsage =
     "                    [--budget-us B] [--deadline-us D] [--missing-timeout-ms M]\n"
     "                    [--heartbeat-ms H] [--max-iter K] [--precision double|float]\n"
     "                    [--duration-s S] [--no-exit-on-stop] [--no-filter] [--summary FILE]\n"
-    "                    [--clock wall|plant] [--robot FILE]\n"
+    "                    [--clock wall|plant] [--goal-tolerance DY,DXD] [--robot FILE]\n"
     "The firmware planner node (fmp/node.hpp) on SocketCAN; the header of host_tools/cli/planner_node.cpp\n"
     "describes the clocks and when it stops. --robot FILE must describe the robot of this build's\n"
-    "models (default: the build's, the paper's unless CMake's FMP_ROBOT says otherwise).\n";
+    "models (default: the build's, the paper's unless CMake's FMP_ROBOT says otherwise).\n"
+    "--goal-tolerance DY,DXD: plan to the exact goal first and, when that is declared infeasible, to\n"
+    "an end within goal +- (DY, DXD) (fmp::GoalMode::box; double only).\n";
 
 }  // namespace
 
@@ -250,7 +264,8 @@ int main(int argc, char** argv) {
   return host::run_tool("planner_node", kUsage, argc, argv, [&] {
     host::Args args(argc, argv, 1,
                     {"iface", "horizon", "margin", "epsilon", "budget-us", "deadline-us", "missing-timeout-ms",
-                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary", "clock", "robot"},
+                     "heartbeat-ms", "max-iter", "precision", "duration-s", "summary", "clock", "goal-tolerance",
+                     "robot"},
                     {"no-exit-on-stop", "no-filter"});
     (void)host::robot_option(args, models::FailureMarginModel::robot);  // refuses another robot's description
     Options o;

@@ -57,6 +57,15 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
             "--all-answered --max-misses 0 --exact-log"
             --node "${node_lockstep} --margin off"
             -- --steps 3000 --seed 1 --goal-every 20)
+  # The goal-box node (planner_node --goal-tolerance: the exact goal first, then an end within
+  # +-0.005, +-0.01 of it) on harder goals: anywhere in the state box above y = 0.92 (lower
+  # goal apexes leave no valid next action), a new one every 4 steps. Every apex answered, no
+  # fall, and a plan made to the goal box (1 in this run).
+  add_test(NAME hil_closed_loop_goal_box
+    COMMAND ${hil_scn} 600 ${hil_bin} ${hil_out} goalbox_3k
+            "--all-answered --max-misses 0 --exact-log --max-falls 0 --min-goal-box 1 --models ${hil_models}"
+            --node "${node_lockstep} --margin on --goal-tolerance 0.005,0.01"
+            -- --steps 3000 --seed 1 --goal-every 4 --goal-box 0.92,1.2,-1,1)
   # Faults on the plant's ApexState and GoalCommand frames (5 % dropped, 2 % corrupted, 2 %
   # duplicated, 2 % delayed behind 3 later frames), 40 junk frames per step (5 % of them on the
   # node's identifiers with a bad CRC; 40 of ~47 frames a step, the share of a bus at ~85 %
@@ -104,8 +113,8 @@ if(TARGET planner_node AND TARGET hil_plant AND TARGET candump_decode)
             "--all-answered --max-misses 0 --exact-log --max-falls 0 --clock-steps 2 --models ${hil_models}"
             --node "${node_lockstep} --margin on --missing-timeout-ms 25"
             -- --steps 600 --seed 6 --goal-every 20 --clock-step 150:10000,350:-20000)
-  set_tests_properties(hil_closed_loop_nomargin hil_faults hil_silence hil_node_restart hil_iface_down_up
-                       hil_clock_step PROPERTIES
+  set_tests_properties(hil_closed_loop_nomargin hil_closed_loop_goal_box hil_faults hil_silence hil_node_restart
+                       hil_iface_down_up hil_clock_step PROPERTIES
     LABELS hil TIMEOUT 660 SKIP_RETURN_CODE 77 COST 10)
   set_tests_properties(hil_faults PROPERTIES COST 45)
   set_tests_properties(hil_closed_loop_margin PROPERTIES

@@ -47,6 +47,7 @@ ap.add_argument("--max-outage-answer", type=int, default=None)
 ap.add_argument("--max-late", type=int, default=0)
 ap.add_argument("--clock-steps", type=int, default=None)
 ap.add_argument("--min-plan-pct", type=float, default=None)
+ap.add_argument("--min-goal-box", type=int, default=None)  # node plans to the goal box at least
 a = ap.parse_args()
 p = os.path.join(a.out, a.name)
 fails = []
@@ -101,6 +102,8 @@ elif s["status_frames"] < 0.9 * s["answered"]:
 
 if a.min_plan_pct is not None and s["plans"] < a.min_plan_pct / 100.0 * max(1, s["answered"]):
     fails.append(f"plans {s['plans']} of {s['answered']} answers, below {a.min_plan_pct} %")
+if a.min_goal_box is not None and n.get("goal_box", 0) < a.min_goal_box:
+    fails.append(f"node plans to the goal box {n.get('goal_box', 0)}, expected at least {a.min_goal_box}")
 
 fm = s["faults_by_message"]
 junk = s["junk"]

@@ -669,6 +669,8 @@ TEST_CASE("node: a goal-box node plans near-miss goals that the exact node answe
     REQUIRE(ba.source == ActionSource::plan);
     CHECK(bs.status == Status::solved);
     CHECK(box.node->last_plan().goal_relaxed);
+    CHECK(box.node->counters().goal_box == 1);
+    CHECK(exact.node->counters().goal_box == 0);
     // Independent check: the true simulator accepts the first action at the sent state.
     CHECK(simulate(box.node->last_decision().state(0), box.node->last_decision().state(1), ba.alpha, ba.delta_l) ==
           sim::StepStatus::valid);

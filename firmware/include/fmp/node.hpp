@@ -160,6 +160,7 @@ struct NodeCounters {
   std::uint32_t plans = 0;          // answers from a fresh plan
   std::uint32_t cold_starts = 0, warm_starts = 0;
   std::uint32_t anytime = 0;        // of the plans: first actions of solves cut short (time_limit)
+  std::uint32_t goal_box = 0;       // of the plans: planned to the goal box (GoalMode::box, Plan::goal_relaxed)
   std::uint32_t fallback_source[4] = {0, 0, 0, 0};  // by can::ActionSource (index 0 unused)
   std::uint32_t fallback_reason[kFallbackReasonCount] = {0, 0, 0, 0, 0, 0, 0};
   std::uint32_t planner_status[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // by Status, when it ran
@@ -547,6 +548,7 @@ class PlannerNode {
     d.planner_ran = true;
     d.warm = warm;
     ++counters_.plans;
+    if (plan_.goal_relaxed) ++counters_.goal_box;
     last_plan_ok_ = true;
     emit(d, plan_.min_margin, plan_.iterations, plan_.solve_us);
   }
