@@ -118,46 +118,13 @@ const char* to_string(LoopOutcome o) {
   return "unknown";
 }
 
-namespace {
-
-// The planner node's fallback rules (fmp/node.hpp), with its models and its bounded search.
-struct NodeFallback {
-  using Node = PlannerNode<double, 4>;
-  using Box = Node::Box;
-  using Vec2 = Eigen::Vector2d;
-  Mlp<double, models::FailureMarginModel> M;
-  Mlp<double, models::ReturnMapModel> P;
-  double margin(const Vec2& s, const Vec2& a) const {
-    Eigen::Vector4d in(s(0), s(1), a(0), a(1));
-    Eigen::Matrix<double, 1, 1> m;
-    return M.evaluate(in, m) == Status::solved ? m(0) : std::numeric_limits<double>::quiet_NaN();
-  }
-  bool next_state_in_box(const Vec2& s, const Vec2& a) const {
-    Eigen::Vector4d in(s(0), s(1), a(0), a(1));
-    Eigen::Vector3d p;
-    return P.evaluate(in, p) == Status::solved && Box::contains_state(p(1), p(2));
-  }
-  // Rule 1: a previous plan's action is used only if it is still safe at the true state.
-  bool previous_action_usable(const Vec2& s, const Vec2& a, double epsilon) const {
-    const double m = margin(s, a);
-    return std::isfinite(m) && m >= epsilon && next_state_in_box(s, a);
-  }
-  // Rule 2: the action of greatest margin whose predicted apex stays in the box.
-  Vec2 max_margin_action(const Vec2& s) const {
-    const Vec2 sc(std::clamp(s(0), Box::y_min(), Box::y_max()), std::clamp(s(1), Box::xd_min(), Box::xd_max()));
-    return max_margin_action_grid<double, Box, Node::kGridAlpha, Node::kGridDl, Node::kRefine>(
-        [this](const Vec2& st, const Vec2& a) { return margin(st, a); },
-        [this](const Vec2& st, const Vec2& a) { return next_state_in_box(st, a); }, sc);
-  }
-};
-
-}  // namespace
-
 ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const robot::Model& robot,
                            double fallback_epsilon) {
   const sim::Params& params = robot.params;
   const PlannerSettings<double> settings = cell_settings(c, epsilon);
-  const NodeFallback fallback;
+  // The node's own margin, box and max-margin search (its public helpers; no setup needed).
+  using Node = PlannerNode<double, 4>;
+  static thread_local Node node;
   const double check_epsilon = std::isnan(fallback_epsilon) ? settings.epsilon : fallback_epsilon;
   ClosedLoop loop;
   double y = t.y0, xd = t.xd0;
@@ -181,7 +148,8 @@ ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const r
       bool previous = false;
       if (last_hop >= 0 && k - last_hop < last.horizon) {
         const Eigen::Vector2d a(last.alpha[std::size_t(k - last_hop)], last.dL[std::size_t(k - last_hop)]);
-        previous = fallback.previous_action_usable(s, a, check_epsilon);
+        const double m = node.margin(s, a);
+        previous = std::isfinite(m) && m >= check_epsilon && node.next_state_in_box(s, a);
         if (previous) {
           alpha = a(0);
           dL = a(1);
@@ -189,7 +157,9 @@ ClosedLoop run_closed_loop(const Task& t, const Cell& c, double epsilon, const r
         }
       }
       if (!previous) {
-        const Eigen::Vector2d a = fallback.max_margin_action(s);
+        using Box = Node::Box;
+        const Eigen::Vector2d a = node.max_margin_action(
+            {std::clamp(y, Box::y_min(), Box::y_max()), std::clamp(xd, Box::xd_min(), Box::xd_max())});
         alpha = a(0);
         dL = a(1);
         ++loop.max_margin_hops;
